@@ -1,0 +1,40 @@
+//! What a controller asks of the vehicle, in the plant's own input variables.
+
+use crate::math::Vec3;
+use crate::real::Real;
+
+/// The physical inputs a controller commands. Each plant accepts the kinds it can realise;
+/// the simulator refuses a scenario that pairs a controller with a plant that cannot.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Actuation<T: Real> {
+    /// inertial-frame force [N] (the double integrator of the papers' proofs)
+    Force(Vec3<T>),
+    /// P0: `F = [T, L sin(phi), L cos(phi)]` in the wind-axis frame [N]
+    WindAxisForce(Vec3<T>),
+}
+
+/// The kind of an [`Actuation`], for compatibility checks.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ActuationKind {
+    /// [`Actuation::Force`]
+    Force,
+    /// [`Actuation::WindAxisForce`]
+    WindAxisForce,
+}
+
+impl<T: Real> Actuation<T> {
+    /// The kind of this actuation.
+    pub fn kind(&self) -> ActuationKind {
+        match self {
+            Actuation::Force(_) => ActuationKind::Force,
+            Actuation::WindAxisForce(_) => ActuationKind::WindAxisForce,
+        }
+    }
+
+    /// The command as a 3-vector in its own units (for logging and effort metrics).
+    pub fn as_vec3(&self) -> Vec3<T> {
+        match self {
+            Actuation::Force(f) | Actuation::WindAxisForce(f) => *f,
+        }
+    }
+}

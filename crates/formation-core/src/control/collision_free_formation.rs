@@ -1,0 +1,372 @@
+//! P0, section 3.3: collision-free formation control with an ESO, norm saturation with
+//! anti-windup, barrier potentials and delayed velocity consensus:
+//!
+//! `u_i = R_i^T [ -alpha_i - m_i eps_i - sum_j c_ij (v_i - v_j(t - T_ij))
+//!               - k_i2 sum_j grad W_ij + k_i1 xi_i - d_hat_i ]`, `F_i = sat(u_i)`.
+//!
+//! Readings (docs/papers.md, P0): the estimate `d_hat_i` is subtracted in the inertial
+//! frame (P0 prints `+ d_hat_i` outside `R_i^-1`, which would double the disturbance),
+//! and by default `F_max` bounds the manoeuvring part of the command, not the trim
+//! `R^T(-alpha - m eps)` that holds a 2 kN aircraft in the air.
+
+use crate::actuation::Actuation;
+use crate::controller::{Controller, TermSink};
+use crate::error::{ParamError, positive};
+use crate::flags::TickFlags;
+use crate::graph::velocity_consensus;
+use crate::math::{Vec3, is_finite3};
+use crate::message::SHARED_LEN;
+use crate::model::OnboardModel;
+use crate::observation::Observation;
+use crate::observer::{Eso, EsoParams};
+use crate::potential::{BarrierParams, BarrierPotential};
+use crate::real::Real;
+use crate::saturation::{AntiWindup, AntiWindupParams, saturate_norm};
+use crate::state::OwnState;
+
+/// What `F_max` bounds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Deserialize, serde::Serialize), serde(rename_all = "snake_case"))]
+pub enum SaturationScope {
+    /// `|u - u_trim| <= F_max`: the manoeuvring force beyond trim (the physical reading)
+    #[default]
+    Manoeuvre,
+    /// `|u| <= F_max`: the whole input, as P0 prints it (cannot hold a 2 kN aircraft with 50 N)
+    Total,
+}
+
+/// How the disturbance estimate enters the law.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Deserialize, serde::Serialize), serde(rename_all = "snake_case"))]
+pub enum DisturbanceSign {
+    /// `-d_hat` inside `R^T[...]`: cancels `d` in `m v' = ... + R F + d`
+    #[default]
+    Oppose,
+    /// `+d_hat` outside `R^-1[...]`, as P0 prints it
+    AsPrinted,
+}
+
+/// Parameters of the P0 controller (P0 Table 1).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CollisionFreeFormationParams<T: Real> {
+    /// the model the feedback linearisation compensates
+    pub model: OnboardModel<T>,
+    /// extended state observer
+    pub eso: EsoParams<T>,
+    /// saturation limit `F_max` [N]
+    pub max_force: T,
+    /// what `F_max` bounds
+    pub saturation_scope: SaturationScope,
+    /// anti-windup compensator (`k_i1`, `xi_i(0)`)
+    pub anti_windup: AntiWindupParams<T>,
+    /// formation (potential) gain `k_i2` [-]
+    pub formation_gain: T,
+    /// barrier potential (`K_a`, `d_ij`)
+    pub barrier: BarrierParams<T>,
+    /// sign of the disturbance compensation
+    pub disturbance_sign: DisturbanceSign,
+}
+
+impl<T: Real> CollisionFreeFormationParams<T> {
+    /// P0 Table 1 on the given model.
+    pub fn p0(model: OnboardModel<T>) -> Self {
+        Self {
+            model,
+            eso: EsoParams::default(),
+            max_force: crate::math::cst(50.0),
+            saturation_scope: SaturationScope::default(),
+            anti_windup: AntiWindupParams::default(),
+            formation_gain: crate::math::cst(100.0),
+            barrier: BarrierParams::default(),
+            disturbance_sign: DisturbanceSign::default(),
+        }
+    }
+}
+
+/// One tick of the P0 controller, with every term that made it (inertial frame unless noted).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FormationCommand<T: Real> {
+    /// the input to apply
+    pub actuation: Actuation<T>,
+    /// `F_i` in the input frame [N]
+    pub applied: Vec3<T>,
+    /// `-(alpha_i + m_i eps_i)`: trim against drag and weight [N]
+    pub feedback_linearisation: Vec3<T>,
+    /// `-sum_j c_ij (v_i - v_j(t - T_ij))` [N]
+    pub consensus: Vec3<T>,
+    /// `-k_i2 sum_j grad W_ij` [N]
+    pub repulsion: Vec3<T>,
+    /// `k_i1 xi_i` [N]
+    pub anti_windup: Vec3<T>,
+    /// `-d_hat_i` (or `+R d_hat_i` as printed) [N]
+    pub disturbance_compensation: Vec3<T>,
+    /// `dF = u - F` in the input frame [N]
+    pub deficiency: Vec3<T>,
+    /// limits hit, inputs refused
+    pub flags: TickFlags,
+}
+
+/// The P0 controller of one drone.
+#[derive(Clone, Copy, Debug)]
+pub struct CollisionFreeFormation<T: Real> {
+    params: CollisionFreeFormationParams<T>,
+    eso: Eso<T>,
+    anti_windup: AntiWindup<T>,
+    barrier: BarrierPotential<T>,
+    /// lift of the last applied command, for the induced drag [N]
+    last_lift: T,
+    last: Option<FormationCommand<T>>,
+}
+
+impl<T: Real> CollisionFreeFormation<T> {
+    /// Checks every parameter (the ESO's Hurwitz condition included) and builds the controller.
+    pub fn new(params: CollisionFreeFormationParams<T>) -> Result<Self, ParamError> {
+        params.model.validate()?;
+        positive("max_force", params.max_force)?;
+        positive("formation_gain", params.formation_gain)?;
+        let mass = params.model.mass();
+        Ok(Self {
+            params,
+            eso: Eso::new(params.eso, mass)?,
+            anti_windup: AntiWindup::new(params.anti_windup)?,
+            barrier: BarrierPotential::new(params.barrier)?,
+            last_lift: mass * match params.model {
+                OnboardModel::FixedWing(p) => p.gravity,
+                OnboardModel::DoubleIntegrator { .. } => T::zero(),
+            },
+            last: None,
+        })
+    }
+
+    /// The parameters this controller was built with.
+    pub fn params(&self) -> &CollisionFreeFormationParams<T> {
+        &self.params
+    }
+
+    /// The observer.
+    pub fn eso(&self) -> &Eso<T> {
+        &self.eso
+    }
+
+    /// The anti-windup state `xi_i` [N].
+    pub fn anti_windup_state(&self) -> Vec3<T> {
+        self.anti_windup.state()
+    }
+
+    /// Starts the ESO at the drone's own state (P0 Table 1 starts it at zero).
+    pub fn warm_start(&mut self, own: &OwnState<T>) {
+        self.eso.reset(own.position, own.velocity, Vec3::zeros());
+    }
+
+    /// The command when the own state cannot be used: the last good one, or nothing.
+    fn fallback(&self) -> FormationCommand<T> {
+        let mut cmd = self.last.unwrap_or(FormationCommand {
+            actuation: self.actuation_of(Vec3::zeros()),
+            applied: Vec3::zeros(),
+            feedback_linearisation: Vec3::zeros(),
+            consensus: Vec3::zeros(),
+            repulsion: Vec3::zeros(),
+            anti_windup: Vec3::zeros(),
+            disturbance_compensation: Vec3::zeros(),
+            deficiency: Vec3::zeros(),
+            flags: TickFlags::default(),
+        });
+        cmd.flags.non_finite_input = true;
+        cmd
+    }
+
+    fn actuation_of(&self, applied: Vec3<T>) -> Actuation<T> {
+        match self.params.model {
+            OnboardModel::DoubleIntegrator { .. } => Actuation::Force(applied),
+            OnboardModel::FixedWing(_) => Actuation::WindAxisForce(applied),
+        }
+    }
+}
+
+impl<T: Real> Controller<T> for CollisionFreeFormation<T> {
+    type Output = FormationCommand<T>;
+
+    fn tick(&mut self, obs: &Observation<'_, T>, dt: T) -> FormationCommand<T> {
+        let own = &obs.own;
+        if !(is_finite3(&own.position) && is_finite3(&own.velocity)) {
+            return self.fallback();
+        }
+        let Some(model) = self.params.model.terms(&own.velocity, self.last_lift) else {
+            return self.fallback();
+        };
+        let mut flags = TickFlags::default();
+        let rotation = model.rotation;
+
+        let consensus = velocity_consensus(&own.velocity, obs.received);
+        flags.non_finite_input |= consensus.skipped > 0;
+
+        let mut gradient_sum = Vec3::zeros();
+        for neighbour in obs.sensed {
+            if !is_finite3(&neighbour.relative_position) {
+                flags.non_finite_input = true;
+                continue;
+            }
+            let g = self.barrier.gradient(&neighbour.relative_position);
+            flags.barrier_breached |= g.breached;
+            gradient_sum += g.gradient;
+        }
+        let repulsion = -gradient_sum * self.params.formation_gain;
+        let anti_windup = self.anti_windup.compensation();
+        let d_hat = self.eso.disturbance();
+        let feedback_linearisation = -model.known_force;
+
+        let (disturbance_compensation, manoeuvre) = match self.params.disturbance_sign {
+            DisturbanceSign::Oppose => {
+                let c = -d_hat;
+                (c, rotation.transpose() * (consensus.force + repulsion + anti_windup + c))
+            }
+            DisturbanceSign::AsPrinted => {
+                // `+ d_hat` added to u in the input frame acts as `R d_hat` in the inertial frame
+                (rotation * d_hat, rotation.transpose() * (consensus.force + repulsion + anti_windup) + d_hat)
+            }
+        };
+        let trim = rotation.transpose() * feedback_linearisation;
+        let (applied, deficiency) = match self.params.saturation_scope {
+            SaturationScope::Manoeuvre => {
+                let s = saturate_norm(manoeuvre, self.params.max_force);
+                flags.saturated = s.saturated;
+                (trim + s.output, s.deficiency)
+            }
+            SaturationScope::Total => {
+                let s = saturate_norm(trim + manoeuvre, self.params.max_force);
+                flags.saturated = s.saturated;
+                (s.output, s.deficiency)
+            }
+        };
+
+        flags.non_finite_input |= !self.anti_windup.update(&own.velocity, &(rotation * deficiency), dt);
+        let mass = self.params.model.mass();
+        let model_acceleration = (model.known_force + rotation * applied) / mass;
+        flags.non_finite_input |= !self.eso.update(&own.position, &model_acceleration, dt);
+        self.last_lift = (applied.y * applied.y + applied.z * applied.z).sqrt();
+
+        let cmd = FormationCommand {
+            actuation: self.actuation_of(applied),
+            applied,
+            feedback_linearisation,
+            consensus: consensus.force,
+            repulsion,
+            anti_windup,
+            disturbance_compensation,
+            deficiency,
+            flags,
+        };
+        self.last = Some(cmd);
+        cmd
+    }
+
+    fn actuation(output: &FormationCommand<T>) -> Actuation<T> {
+        output.actuation
+    }
+
+    fn flags(output: &FormationCommand<T>) -> TickFlags {
+        output.flags
+    }
+
+    fn terms(output: &FormationCommand<T>, sink: &mut TermSink<'_, T>) {
+        sink("applied", output.applied);
+        sink("feedback_linearisation", output.feedback_linearisation);
+        sink("consensus", output.consensus);
+        sink("repulsion", output.repulsion);
+        sink("anti_windup", output.anti_windup);
+        sink("disturbance_compensation", output.disturbance_compensation);
+        sink("deficiency", output.deficiency);
+    }
+
+    fn shared(&self, _own: &OwnState<T>) -> [T; SHARED_LEN] {
+        [T::zero(); SHARED_LEN]
+    }
+
+    fn disturbance_estimate(&self) -> Option<Vec3<T>> {
+        Some(self.eso.disturbance())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::message::{Message, Received};
+    use crate::model::FixedWingParams;
+    use crate::observation::SensedNeighbour;
+
+    fn controller<T: Real>(model: OnboardModel<T>) -> CollisionFreeFormation<T> {
+        CollisionFreeFormation::new(CollisionFreeFormationParams::p0(model)).unwrap()
+    }
+
+    fn level_flight<T: Real>(speed: f64) -> OwnState<T> {
+        OwnState::new(Vec3::zeros(), Vec3::new(crate::math::cst(speed), T::zero(), T::zero()))
+    }
+
+    #[test]
+    fn in_agreement_and_far_apart_the_command_is_trim() {
+        let mut c = controller(OnboardModel::FixedWing(FixedWingParams::<f64>::default()));
+        c.anti_windup = AntiWindup::new(AntiWindupParams { initial: [0.0; 3], ..Default::default() }).unwrap();
+        let own = level_flight(60.0);
+        let rx = [Received { weight: 5.0, message: Message::new(1, 0.0, Vec3::new(500.0, 0.0, 0.0), own.velocity) }];
+        let cmd = c.tick(&Observation { received: &rx, ..Observation::alone(0.0, own) }, 0.01);
+        let p = FixedWingParams::<f64>::default();
+        // level flight: thrust = drag, L cos(phi) = m g, no bank
+        assert!((cmd.applied.x - p.drag(60.0, p.mass * p.gravity)).abs() < 1e-9);
+        assert!(cmd.applied.y.abs() < 1e-9);
+        assert!((cmd.applied.z - p.mass * p.gravity).abs() < 1e-9);
+        assert!(!cmd.flags.saturated);
+    }
+
+    #[test]
+    fn manoeuvring_force_never_exceeds_f_max() {
+        let mut c = controller(OnboardModel::FixedWing(FixedWingParams::<f32>::default()));
+        let own = level_flight::<f32>(60.0);
+        let rx = [Received { weight: 5.0, message: Message::new(1, 0.0, Vec3::zeros(), Vec3::new(20.0, 30.0, 5.0)) }];
+        let sensed = [SensedNeighbour { id: 1, relative_position: Vec3::new(10.2, 0.0, 0.0), relative_velocity: Vec3::zeros() }];
+        for k in 0..200 {
+            let obs = Observation { received: &rx, sensed: &sensed, ..Observation::alone(k as f32 * 0.01, own) };
+            let cmd = c.tick(&obs, 0.01);
+            let manoeuvre = cmd.applied - c.params.model.terms(&own.velocity, 0.0).map(|_| Vec3::zeros()).unwrap()
+                - {
+                    let m = c.params.model.terms(&own.velocity, cmd.applied.yz().norm()).unwrap();
+                    m.rotation.transpose() * cmd.feedback_linearisation
+                };
+            assert!(manoeuvre.norm() <= 50.0 * 1.0001, "tick {k}: |F - trim| = {}", manoeuvre.norm());
+            assert!(cmd.flags.saturated);
+        }
+    }
+
+    #[test]
+    fn repulsion_pushes_apart_along_p_ij() {
+        let mut c = controller(OnboardModel::DoubleIntegrator { mass: 200.0_f64 });
+        let sensed = [SensedNeighbour { id: 1, relative_position: Vec3::new(0.0, 10.5, 0.0), relative_velocity: Vec3::zeros() }];
+        let cmd = c.tick(&Observation { sensed: &sensed, ..Observation::alone(0.0, level_flight(10.0)) }, 0.01);
+        assert!(cmd.repulsion.y > 0.0 && cmd.repulsion.x.abs() < 1e-12);
+        assert!(matches!(cmd.actuation, Actuation::Force(_)));
+    }
+
+    #[test]
+    fn non_finite_inputs_give_a_finite_bounded_command_and_a_flag() {
+        let mut c = controller(OnboardModel::FixedWing(FixedWingParams::<f64>::default()));
+        let good = c.tick(&Observation::alone(0.0, level_flight(60.0)), 0.01);
+        let mut bad_state = level_flight::<f64>(60.0);
+        bad_state.velocity.y = f64::NAN;
+        let cmd = c.tick(&Observation::alone(0.01, bad_state), 0.01);
+        assert!(cmd.flags.non_finite_input);
+        assert_eq!(cmd.applied, good.applied);
+        let rx = [Received { weight: 1.0, message: Message::new(1, 0.0, Vec3::zeros(), Vec3::new(f64::INFINITY, 0.0, 0.0)) }];
+        let sensed = [SensedNeighbour { id: 2, relative_position: Vec3::new(f64::NAN, 0.0, 0.0), relative_velocity: Vec3::zeros() }];
+        let cmd = c.tick(&Observation { received: &rx, sensed: &sensed, ..Observation::alone(0.02, level_flight(60.0)) }, 0.01);
+        assert!(cmd.flags.non_finite_input);
+        assert!(cmd.applied.iter().all(|x| x.is_finite()));
+        let first = controller(OnboardModel::FixedWing(FixedWingParams::<f64>::default())).fallback();
+        assert!(first.applied.iter().all(|x| x.is_finite()) && first.flags.non_finite_input);
+    }
+
+    #[test]
+    fn hurwitz_violation_is_an_error_not_a_panic() {
+        let mut p = CollisionFreeFormationParams::p0(OnboardModel::DoubleIntegrator { mass: 200.0_f64 });
+        p.eso.l = [0.01, 0.01, 5.0];
+        assert!(matches!(CollisionFreeFormation::new(p), Err(ParamError::EsoNotHurwitz { .. })));
+    }
+}

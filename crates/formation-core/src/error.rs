@@ -1,0 +1,85 @@
+//! Errors of parameter validation: the only errors of this crate.
+
+use core::fmt;
+
+/// A parameter set that a block refuses at construction.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ParamError {
+    /// `name` must be strictly positive
+    NotPositive {
+        /// parameter name as in the params struct
+        name: &'static str,
+    },
+    /// `name` must be finite
+    NotFinite {
+        /// parameter name as in the params struct
+        name: &'static str,
+    },
+    /// `name` must lie in the stated range
+    OutOfRange {
+        /// parameter name as in the params struct
+        name: &'static str,
+        /// lower bound
+        min: f64,
+        /// upper bound
+        max: f64,
+    },
+    /// P0 Lemma 2: `l1*l2 - l3/m > 0` fails, so the ESO error matrix `M_i` is not Hurwitz
+    EsoNotHurwitz {
+        /// the value of `l1*l2 - l3/m`, which must be positive
+        margin: f64,
+    },
+}
+
+impl fmt::Display for ParamError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ParamError::NotPositive { name } => write!(f, "`{name}` must be positive"),
+            ParamError::NotFinite { name } => write!(f, "`{name}` must be finite"),
+            ParamError::OutOfRange { name, min, max } => {
+                write!(f, "`{name}` must lie in [{min}, {max}]")
+            }
+            ParamError::EsoNotHurwitz { margin } => write!(
+                f,
+                "ESO gains break the Hurwitz condition l1*l2 - l3/m > 0 (P0 Lemma 2): l1*l2 - l3/m = {margin}"
+            ),
+        }
+    }
+}
+
+impl core::error::Error for ParamError {}
+
+/// The parameter name of an error, for mapping it back to a scenario key.
+impl ParamError {
+    /// Name of the offending parameter (`"l"` for the ESO gains).
+    pub fn parameter(&self) -> &'static str {
+        match self {
+            ParamError::NotPositive { name }
+            | ParamError::NotFinite { name }
+            | ParamError::OutOfRange { name, .. } => name,
+            ParamError::EsoNotHurwitz { .. } => "l",
+        }
+    }
+}
+
+/// `Ok(x)` when `x` is finite and strictly positive.
+pub fn positive<T: crate::Real>(name: &'static str, x: T) -> Result<T, ParamError> {
+    if !x.is_finite() {
+        Err(ParamError::NotFinite { name })
+    } else if x > T::zero() {
+        Ok(x)
+    } else {
+        Err(ParamError::NotPositive { name })
+    }
+}
+
+/// `Ok(x)` when `x` is finite and not negative.
+pub fn non_negative<T: crate::Real>(name: &'static str, x: T) -> Result<T, ParamError> {
+    if !x.is_finite() {
+        Err(ParamError::NotFinite { name })
+    } else if x >= T::zero() {
+        Ok(x)
+    } else {
+        Err(ParamError::OutOfRange { name, min: 0.0, max: f64::INFINITY })
+    }
+}

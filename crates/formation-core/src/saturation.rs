@@ -1,0 +1,7 @@
+//! Input bounds and the compensators that keep a controller sane when it hits them.
+
+pub mod anti_windup;
+pub mod norm;
+
+pub use anti_windup::{AntiWindup, AntiWindupParams};
+pub use norm::{NormSaturation, saturate_norm};
