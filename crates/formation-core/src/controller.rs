@@ -28,6 +28,12 @@ pub trait Controller<T: Real> {
     /// Limits hit and inputs refused during the tick that made `output`.
     fn flags(output: &Self::Output) -> TickFlags;
 
+    /// Control effort of `output`: the size of what the controller asks beyond trim
+    /// (by default the norm of the actuation vector).
+    fn effort(output: &Self::Output) -> T {
+        Self::actuation(output).as_vec3().norm()
+    }
+
     /// Every term of the breakdown of `output`, by name.
     fn terms(output: &Self::Output, sink: &mut TermSink<'_, T>);
 

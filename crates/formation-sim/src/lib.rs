@@ -9,3 +9,5 @@ pub mod config_error;
 pub mod rng;
 
 pub use config_error::ConfigError;
+pub mod integrate;
+pub mod plant;

@@ -92,6 +92,8 @@ pub struct FormationCommand<T: Real> {
     pub applied: Vec3<T>,
     /// `-(alpha_i + m_i eps_i)`: trim against drag and weight [N]
     pub feedback_linearisation: Vec3<T>,
+    /// the trim in the input frame, `R^T(-alpha_i - m_i eps_i)` [N]
+    pub trim: Vec3<T>,
     /// `-sum_j c_ij (v_i - v_j(t - T_ij))` [N]
     pub consensus: Vec3<T>,
     /// `-k_i2 sum_j grad W_ij` [N]
@@ -164,6 +166,7 @@ impl<T: Real> CollisionFreeFormation<T> {
             actuation: self.actuation_of(Vec3::zeros()),
             applied: Vec3::zeros(),
             feedback_linearisation: Vec3::zeros(),
+            trim: Vec3::zeros(),
             consensus: Vec3::zeros(),
             repulsion: Vec3::zeros(),
             anti_windup: Vec3::zeros(),
@@ -241,14 +244,17 @@ impl<T: Real> Controller<T> for CollisionFreeFormation<T> {
 
         flags.non_finite_input |= !self.anti_windup.update(&own.velocity, &(rotation * deficiency), dt);
         let mass = self.params.model.mass();
-        let model_acceleration = (model.known_force + rotation * applied) / mass;
-        flags.non_finite_input |= !self.eso.update(&own.position, &model_acceleration, dt);
         self.last_lift = (applied.y * applied.y + applied.z * applied.z).sqrt();
+        // the ESO's model acceleration uses the drag of the lift just commanded
+        let known_force = self.params.model.terms(&own.velocity, self.last_lift).map_or(model.known_force, |m| m.known_force);
+        let model_acceleration = (known_force + rotation * applied) / mass;
+        flags.non_finite_input |= !self.eso.update(&own.position, &model_acceleration, dt);
 
         let cmd = FormationCommand {
             actuation: self.actuation_of(applied),
             applied,
             feedback_linearisation,
+            trim,
             consensus: consensus.force,
             repulsion,
             anti_windup,
@@ -266,6 +272,11 @@ impl<T: Real> Controller<T> for CollisionFreeFormation<T> {
 
     fn flags(output: &FormationCommand<T>) -> TickFlags {
         output.flags
+    }
+
+    /// The manoeuvring force `|F - R^T(-alpha - m eps)|` [N]: what `F_max` bounds.
+    fn effort(output: &FormationCommand<T>) -> T {
+        (output.applied - output.trim).norm()
     }
 
     fn terms(output: &FormationCommand<T>, sink: &mut TermSink<'_, T>) {
@@ -326,12 +337,8 @@ mod tests {
         for k in 0..200 {
             let obs = Observation { received: &rx, sensed: &sensed, ..Observation::alone(k as f32 * 0.01, own) };
             let cmd = c.tick(&obs, 0.01);
-            let manoeuvre = cmd.applied - c.params.model.terms(&own.velocity, 0.0).map(|_| Vec3::zeros()).unwrap()
-                - {
-                    let m = c.params.model.terms(&own.velocity, cmd.applied.yz().norm()).unwrap();
-                    m.rotation.transpose() * cmd.feedback_linearisation
-                };
-            assert!(manoeuvre.norm() <= 50.0 * 1.0001, "tick {k}: |F - trim| = {}", manoeuvre.norm());
+            let manoeuvre = CollisionFreeFormation::effort(&cmd);
+            assert!(manoeuvre <= 50.0 * 1.0001, "tick {k}: |F - trim| = {manoeuvre}");
             assert!(cmd.flags.saturated);
         }
     }

@@ -1,0 +1,46 @@
+//! Vehicle dynamics: one state vector for the whole swarm (and its payload, where there is one).
+
+pub mod double_integrator;
+pub mod environment;
+pub mod fixed_wing_point_mass;
+pub mod swarm;
+
+use formation_core::{Actuation, OwnState, Vec3};
+
+pub use double_integrator::DoubleIntegrator;
+pub use environment::{CalmAir, Environment};
+pub use fixed_wing_point_mass::FixedWingPointMass;
+pub use swarm::{AgentModel, Swarm};
+
+/// Why a plant state cannot be integrated further.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlantFault {
+    /// the agent concerned
+    pub agent: usize,
+    /// what went wrong, for the user
+    pub reason: String,
+}
+
+/// The dynamics the simulator integrates.
+///
+/// `derivative` is evaluated at every Runge-Kutta stage with the inputs held (zero-order
+/// hold over the control period); it must not allocate.
+pub trait Plant: Send + Sync {
+    /// Number of drones.
+    fn agent_count(&self) -> usize;
+    /// Length of the state vector.
+    fn state_len(&self) -> usize;
+    /// The initial state.
+    fn initial_state(&self) -> Vec<f64>;
+    /// `dx/dt` at `(t, x)` for the held inputs, in the environment `env`.
+    fn derivative<E: Environment>(&self, t: f64, x: &[f64], inputs: &[Actuation<f64>], env: &E, dx: &mut [f64]);
+    /// What drone `i`'s navigation system reports of itself.
+    fn own_state(&self, x: &[f64], i: usize) -> OwnState<f64>;
+    /// The force [N] acting on drone `i` that its on-board model does not know
+    /// (explicit disturbances plus the aerodynamic effect of wind): the truth an observer estimates.
+    fn unknown_force<E: Environment>(&self, t: f64, x: &[f64], i: usize, input: &Actuation<f64>, env: &E) -> Vec3<f64>;
+    /// Checks that the state is inside the model's valid envelope.
+    fn check(&self, x: &[f64]) -> Result<(), PlantFault>;
+    /// Short name for logs.
+    fn name(&self) -> &'static str;
+}

@@ -1,0 +1,89 @@
+//! A swarm of independent vehicles: the state is the concatenation of the agents' states.
+
+use formation_core::{Actuation, OwnState, Vec3};
+
+use super::{Environment, Plant, PlantFault};
+
+/// The dynamics of one vehicle that does not interact physically with the others.
+pub trait AgentModel: Send + Sync {
+    /// Length of one agent's state.
+    const STATE_LEN: usize;
+    /// Short name for logs.
+    const NAME: &'static str;
+    /// The agent's initial state (`STATE_LEN` values).
+    fn initial_state(&self) -> Vec<f64>;
+    /// `dx/dt` of this agent for the held input, external force [N] and wind [m/s].
+    fn derivative(&self, x: &[f64], input: &Actuation<f64>, force: Vec3<f64>, wind: Vec3<f64>, dx: &mut [f64]);
+    /// The agent's navigation state.
+    fn own_state(&self, x: &[f64]) -> OwnState<f64>;
+    /// Force [N] not in the on-board model: `force` plus the effect of `wind`.
+    fn unknown_force(&self, x: &[f64], input: &Actuation<f64>, force: Vec3<f64>, wind: Vec3<f64>) -> Vec3<f64>;
+    /// Why this state is outside the model's envelope, if it is.
+    fn fault(&self, x: &[f64]) -> Option<String>;
+}
+
+/// Independent agents of one model.
+#[derive(Clone, Debug)]
+pub struct Swarm<M: AgentModel> {
+    agents: Vec<M>,
+}
+
+impl<M: AgentModel> Swarm<M> {
+    /// A swarm of the given agents.
+    pub fn new(agents: Vec<M>) -> Self {
+        Self { agents }
+    }
+
+    /// The agents' models.
+    pub fn agents(&self) -> &[M] {
+        &self.agents
+    }
+}
+
+impl<M: AgentModel> Plant for Swarm<M> {
+    fn agent_count(&self) -> usize {
+        self.agents.len()
+    }
+
+    fn state_len(&self) -> usize {
+        self.agents.len() * M::STATE_LEN
+    }
+
+    fn initial_state(&self) -> Vec<f64> {
+        self.agents.iter().flat_map(|a| a.initial_state()).collect()
+    }
+
+    fn derivative<E: Environment>(&self, t: f64, x: &[f64], inputs: &[Actuation<f64>], env: &E, dx: &mut [f64]) {
+        let n = M::STATE_LEN;
+        for (i, ((agent, xi), dxi)) in self.agents.iter().zip(x.chunks_exact(n)).zip(dx.chunks_exact_mut(n)).enumerate() {
+            agent.derivative(xi, &inputs[i], env.force(i, t), env.wind(i, t), dxi);
+        }
+    }
+
+    fn own_state(&self, x: &[f64], i: usize) -> OwnState<f64> {
+        let n = M::STATE_LEN;
+        self.agents[i].own_state(&x[i * n..(i + 1) * n])
+    }
+
+    fn unknown_force<E: Environment>(&self, t: f64, x: &[f64], i: usize, input: &Actuation<f64>, env: &E) -> Vec3<f64> {
+        let n = M::STATE_LEN;
+        self.agents[i].unknown_force(&x[i * n..(i + 1) * n], input, env.force(i, t), env.wind(i, t))
+    }
+
+    fn check(&self, x: &[f64]) -> Result<(), PlantFault> {
+        let n = M::STATE_LEN;
+        for (agent, (model, xi)) in self.agents.iter().zip(x.chunks_exact(n)).enumerate() {
+            if let Some(i) = xi.iter().position(|v| !v.is_finite()) {
+                return Err(PlantFault { agent, reason: format!("state component {i} is not finite ({})", xi[i]) });
+            }
+            if let Some(reason) = model.fault(xi) {
+                return Err(PlantFault { agent, reason });
+            }
+        }
+        Ok(())
+    }
+
+    fn name(&self) -> &'static str {
+        M::NAME
+    }
+}
