@@ -1,1 +1,192 @@
-fn main() {}
+//! `formation`: run, check and list drone-formation scenarios.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::{Duration, Instant};
+
+use anyhow::{Context, Result, bail};
+use clap::{Parser, Subcommand};
+use formation_sim::{RunOptions, Scenario, Simulation, Summary};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+
+/// Distributed drone-formation control: run a paper's scenario, check its claims.
+#[derive(Parser, Debug)]
+#[command(name = "formation", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Run a scenario: writes `run.mcap` and `summary.json` into the output folder.
+    Run {
+        /// the scenario file (TOML)
+        file: PathBuf,
+        /// output folder [default: out/<scenario name>]
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// seed of every random stream (overrides the scenario's)
+        #[arg(long)]
+        seed: Option<u64>,
+        /// simulated time in seconds (overrides the scenario's)
+        #[arg(long)]
+        duration: Option<f64>,
+        /// exit with an error when a claim fails
+        #[arg(long)]
+        strict: bool,
+        /// do not write the MCAP log
+        #[arg(long)]
+        no_log: bool,
+    },
+    /// Validate a scenario without running it.
+    Check {
+        /// the scenario file (TOML)
+        file: PathBuf,
+    },
+    /// List the shipped scenarios.
+    List {
+        /// folder to list [default: ./scenarios, else the shipped ones]
+        #[arg(long)]
+        dir: Option<PathBuf>,
+    },
+}
+
+fn main() -> ExitCode {
+    match run_cli(Cli::parse()) {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(1)
+        }
+    }
+}
+
+fn run_cli(cli: Cli) -> Result<ExitCode> {
+    match cli.command {
+        Command::Run { file, out, seed, duration, strict, no_log } => run(&file, out, seed, duration, strict, no_log),
+        Command::Check { file } => {
+            let s = Scenario::from_file(&file)?;
+            println!(
+                "ok: {} — {} agents, controller `{}`, plant `{}`, {} s at {} s, {} claims",
+                s.name,
+                s.agents.len(),
+                s.controller.name(),
+                s.plant.name(),
+                s.simulation.duration,
+                s.simulation.control_period,
+                s.claims.len()
+            );
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::List { dir } => list(dir),
+    }
+}
+
+/// Loads `file`, applies the command-line overrides, validates.
+fn load(file: &Path, seed: Option<u64>, duration: Option<f64>) -> Result<Scenario> {
+    let text = std::fs::read_to_string(file).with_context(|| format!("{}: cannot read the scenario", file.display()))?;
+    let name = file.display().to_string();
+    let mut s = Scenario::parse(&text, &name)?;
+    if let Some(seed) = seed {
+        s.simulation.seed = seed;
+    }
+    if let Some(d) = duration {
+        s.simulation.duration = d;
+    }
+    Ok(s.validated(&text, &name)?)
+}
+
+fn run(file: &Path, out: Option<PathBuf>, seed: Option<u64>, duration: Option<f64>, strict: bool, no_log: bool) -> Result<ExitCode> {
+    let scenario = load(file, seed, duration)?;
+    let out = out.unwrap_or_else(|| PathBuf::from("out").join(&scenario.name));
+    std::fs::create_dir_all(&out).with_context(|| format!("{}: cannot create the output folder", out.display()))?;
+    let log = (!no_log).then(|| out.join("run.mcap"));
+    let name = scenario.name.clone();
+    let mut sim = Simulation::new(scenario, &file.display().to_string(), RunOptions { log: log.clone() })?;
+
+    let started = Instant::now();
+    let bar = ProgressBar::with_draw_target(Some(sim.progress().1), ProgressDrawTarget::hidden());
+    bar.set_style(
+        ProgressStyle::with_template("{spinner} {msg} [{bar:30}] {percent:>3}% sim {pos}/{len} periods, eta {eta}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar())
+            .progress_chars("=> "),
+    );
+    bar.set_message(name.clone());
+    let mut shown = false;
+    let result = sim.run(&mut |done, _| {
+        if done % 64 == 0 {
+            if !shown && started.elapsed() > Duration::from_secs(1) {
+                bar.set_draw_target(ProgressDrawTarget::stderr());
+                shown = true;
+            }
+            bar.set_position(done);
+        }
+    });
+    bar.finish_and_clear();
+    let wall = started.elapsed();
+    if let Err(e) = result {
+        let partial = sim.finish()?;
+        write_summary(&out, &partial)?;
+        bail!("{e} (partial summary in {})", out.join("summary.json").display());
+    }
+    let summary = sim.finish()?;
+    write_summary(&out, &summary)?;
+    print_report(&summary, &out, log.as_deref(), wall);
+    if strict && summary.claims_failed > 0 {
+        eprintln!("error: {} of {} claims failed (--strict)", summary.claims_failed, summary.claims.len());
+        return Ok(ExitCode::from(2));
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn write_summary(out: &Path, summary: &Summary) -> Result<()> {
+    let path = out.join("summary.json");
+    std::fs::write(&path, summary.to_json() + "\n").with_context(|| format!("{}: cannot write the summary", path.display()))
+}
+
+fn print_report(s: &Summary, out: &Path, log: Option<&Path>, wall: Duration) {
+    println!("{} ({} agents, {}, {}): {:.1} s simulated in {:.2} s", s.scenario, s.agents, s.controller, s.plant, s.simulated_time, wall.as_secs_f64());
+    if let Some(m) = &s.metrics.min_pairwise_distance {
+        println!("  closest approach {:.3} m (agents {} and {}, t = {:.2} s)", m.distance, m.pair[0], m.pair[1], m.time);
+    }
+    println!("  sync error mu: {:.4e} -> {:.4e} m^2/s^2", s.metrics.sync_error_initial, s.metrics.sync_error_final);
+    if !s.claims.is_empty() {
+        println!("  claims:");
+        for c in &s.claims {
+            println!(
+                "    [{}] {}: {} = {:.6} ({} {})",
+                if c.pass { "pass" } else { "FAIL" },
+                c.id,
+                serde_json::to_value(c.metric).ok().and_then(|v| v.as_str().map(str::to_string)).unwrap_or_default(),
+                c.measured,
+                c.comparison,
+                c.bound
+            );
+        }
+    }
+    println!("  summary: {}", out.join("summary.json").display());
+    if let Some(log) = log {
+        println!("  log:     {}", log.display());
+    }
+}
+
+fn list(dir: Option<PathBuf>) -> Result<ExitCode> {
+    let dir = dir.unwrap_or_else(|| {
+        let local = PathBuf::from("scenarios");
+        if local.is_dir() { local } else { Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios") }
+    });
+    let mut entries: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .with_context(|| format!("{}: cannot list scenarios", dir.display()))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    entries.sort();
+    for path in entries {
+        match Scenario::from_file(&path) {
+            Ok(s) => println!("{:<40} {}", path.display(), s.description),
+            Err(e) => println!("{:<40} (invalid: {e})", path.display()),
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}

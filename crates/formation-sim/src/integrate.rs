@@ -31,7 +31,7 @@ pub struct IntegrationError {
 }
 
 /// Counters of the work done.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct IntegrationStats {
     /// accepted steps
     pub steps: u64,

@@ -5,9 +5,20 @@
 //! and MCAP recording. Every drone runs its own `formation-core` controller and sees
 //! only what that drone would: its state, the messages that reached it, its sensors.
 
+pub mod claims;
 pub mod config_error;
+pub mod controllers;
+pub mod error;
+pub mod integrate;
+pub mod metrics;
+pub mod plant;
 pub mod rng;
+pub mod scenario;
+pub mod simulation;
+pub mod summary;
 
 pub use config_error::ConfigError;
-pub mod integrate;
-pub mod plant;
+pub use error::SimError;
+pub use scenario::{Scenario, ScenarioError};
+pub use simulation::{RunOptions, Simulation};
+pub use summary::Summary;

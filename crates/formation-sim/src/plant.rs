@@ -1,5 +1,6 @@
 //! Vehicle dynamics: one state vector for the whole swarm (and its payload, where there is one).
 
+pub mod any_plant;
 pub mod double_integrator;
 pub mod environment;
 pub mod fixed_wing_point_mass;
@@ -7,6 +8,7 @@ pub mod swarm;
 
 use formation_core::{Actuation, OwnState, Vec3};
 
+pub use any_plant::AnyPlant;
 pub use double_integrator::DoubleIntegrator;
 pub use environment::{CalmAir, Environment};
 pub use fixed_wing_point_mass::FixedWingPointMass;

@@ -1,0 +1,134 @@
+//! The on-board controllers as the simulator drives them: one object per drone, built
+//! from the scenario, behind one object-safe interface over `formation_core::Controller`.
+
+use formation_core::control::{CollisionFreeFormation, CollisionFreeFormationParams};
+use formation_core::observer::Eso;
+use formation_core::potential::BarrierPotential;
+use formation_core::saturation::AntiWindup;
+use formation_core::model::OnboardModel;
+use formation_core::{Actuation, Controller, Observation, OwnState, ParamError, SHARED_LEN, TickFlags, Vec3};
+
+use crate::ConfigError;
+use crate::scenario::{ControllerConfig, OnboardModelChoice, PlantConfig, Scenario};
+
+/// What one tick produced, in the simulator's reusable buffers.
+#[derive(Clone, Debug, Default)]
+pub struct TickRecord {
+    /// the input to apply
+    pub actuation: Option<Actuation<f64>>,
+    /// limits hit and inputs refused
+    pub flags: TickFlags,
+    /// control effort (controller-defined, see `Controller::effort`)
+    pub effort: f64,
+    /// names of the breakdown terms
+    pub names: Vec<&'static str>,
+    /// the breakdown, in the order of `names`
+    pub terms: Vec<[f64; 3]>,
+}
+
+/// A drone's controller as the simulator sees it.
+pub trait AgentController: Send {
+    /// One tick; fills `out` (its `terms` buffer is reused).
+    fn tick(&mut self, observation: &Observation<'_, f64>, dt: f64, out: &mut TickRecord);
+    /// The controller-specific part of the next broadcast.
+    fn shared(&self, own: &OwnState<f64>) -> [f64; SHARED_LEN];
+    /// The disturbance estimate [N], where there is an observer.
+    fn disturbance_estimate(&self) -> Option<Vec3<f64>>;
+}
+
+impl<C: Controller<f64> + Send> AgentController for C {
+    fn tick(&mut self, observation: &Observation<'_, f64>, dt: f64, out: &mut TickRecord) {
+        let output = Controller::tick(self, observation, dt);
+        out.actuation = Some(C::actuation(&output));
+        out.flags = C::flags(&output);
+        out.effort = C::effort(&output);
+        out.terms.clear();
+        out.names.clear();
+        C::terms(&output, &mut |name, v| {
+            out.names.push(name);
+            out.terms.push([v.x, v.y, v.z]);
+        });
+    }
+
+    fn shared(&self, own: &OwnState<f64>) -> [f64; SHARED_LEN];
+    /// The disturbance estimate [N], where there is an observer.
+    fn disturbance_estimate(&self) -> Option<Vec3<f64>>;
+}
+
+impl<C: Controller<f64> + Send> AgentController for C {
+    fn tick(&mut self, observation: &Observation<'_, f64>, dt: f64, out: &mut TickRecord) {
+        let output = Controller::tick(self, observation, dt);
+        out.actuation = Some(C::actuation(&output));
+        out.flags = C::flags(&output);
+        out.effort = C::effort(&output);
+        out.terms.clear();
+        out.names.clear();
+        C::terms(&output, &mut |name, v| {
+            out.names.push(name);
+            out.terms.push([v.x, v.y, v.z]);
+        });
+    }
+
+    fn term_names(&self) -> Vec<&'static str> {
+        // the names are fixed per controller type: read them off a dry tick of a copy-free sink
+        let mut names = Vec::new();
+        if let Some(sample) = self.sample_output() {
+            C::terms(&sample, &mut |name, _| names.push(name));
+        }
+        names
+    }
+
+    fn shared(&self, own: &OwnState<f64>) -> [f64; SHARED_LEN] {
+        Controller::shared(self, own)
+    }
+
+    fn disturbance_estimate(&self) -> Option<Vec3<f64>> {
+        Controller::disturbance_estimate(self)
+    }
+}
+
+/// Builds drone `i`'s controller from the scenario; parameter errors name their key.
+pub fn build_controller(s: &Scenario, i: usize) -> Result<Box<dyn AgentController>, ConfigError> {
+    let agent = &s.agents[i];
+    match &s.controller {
+        ControllerConfig::CollisionFreeFormation(c) => {
+            let model = match (c.onboard_model, &s.plant) {
+                (OnboardModelChoice::Plant, PlantConfig::FixedWingPointMass(p)) => OnboardModel::FixedWing(p.airframe(agent.mass)),
+                _ => OnboardModel::DoubleIntegrator { mass: agent.mass },
+            };
+            let params = CollisionFreeFormationParams {
+                model,
+                eso: c.eso,
+                max_force: c.max_force,
+                saturation_scope: c.saturation_scope,
+                anti_windup: c.anti_windup,
+                formation_gain: c.formation_gain,
+                barrier: c.barrier,
+                disturbance_sign: c.disturbance_sign,
+            };
+            let key = s.controller.key();
+            let at = |block: &str| move |e: ParamError| param_error(s, i, &format!("{key}.{block}"), e);
+            Eso::new(c.eso, agent.mass).map_err(at("eso"))?;
+            AntiWindup::new(c.anti_windup).map_err(at("anti_windup"))?;
+            BarrierPotential::new(c.barrier).map_err(at("barrier"))?;
+            let mut ctrl = CollisionFreeFormation::new(params).map_err(|e| match e.parameter() {
+                "mass" => param_error(s, i, &format!("agents[{i}]"), e),
+                "max_force" | "formation_gain" => param_error(s, i, &key, e),
+                _ => param_error(s, i, "plant.fixed_wing_point_mass", e),
+            })?;
+            if c.warm_start_observer {
+                ctrl.warm_start(&OwnState::new(agent.initial_position(), agent.initial_velocity()));
+            }
+            Ok(Box::new(ctrl))
+        }
+    }
+}
+
+/// A core parameter error as a scenario error at `section.<parameter>`.
+fn param_error(s: &Scenario, i: usize, section: &str, e: ParamError) -> ConfigError {
+    let parameter = match e {
+        ParamError::EsoNotHurwitz { .. } | ParamError::NotPositive { name: "l1" | "l2" | "l3" } => "l",
+        _ => e.parameter(),
+    };
+    ConfigError::new(format!("{section}.{parameter}"), format!("{e} (agent {i}, m = {} kg)", s.agents[i].mass))
+}

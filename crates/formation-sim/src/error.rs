@@ -1,0 +1,37 @@
+//! Errors of the simulator.
+
+use crate::ConfigError;
+use crate::record::RecordError;
+use crate::scenario::ScenarioError;
+
+/// Why a simulation could not be built or run to its end.
+#[derive(Debug, thiserror::Error)]
+pub enum SimError {
+    /// the scenario file is unusable
+    #[error(transparent)]
+    Scenario(#[from] ScenarioError),
+    /// a configuration value is refused
+    #[error("invalid scenario: {0}")]
+    Config(#[from] ConfigError),
+    /// a drone's state left the model's envelope or stopped being finite
+    #[error("the run diverged at t = {time:.3} s: agent {agent}: {reason}")]
+    Diverged {
+        /// simulated time [s]
+        time: f64,
+        /// the agent
+        agent: usize,
+        /// what happened
+        reason: String,
+    },
+    /// the integrator gave up
+    #[error("integration failed at t = {time:.6} s: {reason}")]
+    Integration {
+        /// simulated time [s]
+        time: f64,
+        /// why
+        reason: String,
+    },
+    /// the log could not be written
+    #[error(transparent)]
+    Record(#[from] RecordError),
+}

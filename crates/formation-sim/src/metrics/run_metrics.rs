@@ -1,0 +1,220 @@
+//! The metrics of a whole run, accumulated every control period.
+
+use formation_core::Vec3;
+use serde::Serialize;
+
+use super::pairwise::{ClosestPair, closest_pair};
+use super::sync_error::{max_velocity_error, sync_error};
+
+/// Per-pair distance tables are kept up to this many agents.
+pub const PAIR_TABLE_MAX_AGENTS: usize = 64;
+
+/// One sample of the scalar time series kept for the claims.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct SeriesPoint {
+    /// time [s]
+    pub time: f64,
+    /// closest-pair distance [m]
+    pub min_distance: f64,
+    /// `mu(t)` [m^2/s^2]
+    pub sync_error: f64,
+    /// `max_i |d_i - d_hat_i|` [N] (NaN without observer)
+    pub disturbance_error: f64,
+}
+
+/// Streaming accumulator of a run's metrics.
+#[derive(Clone, Debug)]
+pub struct RunMetrics {
+    n: usize,
+    samples: u64,
+    min: Option<(ClosestPair, f64)>,
+    pair_min: Vec<(f64, f64)>,
+    pair_buffer: Vec<f64>,
+    series: Vec<SeriesPoint>,
+    effort_sum: Vec<f64>,
+    effort_sq_sum: Vec<f64>,
+    saturated: Vec<u64>,
+    non_finite: Vec<u64>,
+    breached: Vec<u64>,
+    disturbance_sq_sum: Vec<f64>,
+    disturbance_final: Vec<f64>,
+    final_max_velocity_error: f64,
+    dt: f64,
+}
+
+/// Per-agent inputs to one sample.
+#[derive(Clone, Copy, Debug)]
+pub struct AgentSample {
+    /// true position [m]
+    pub position: Vec3<f64>,
+    /// true velocity [m/s]
+    pub velocity: Vec3<f64>,
+    /// control effort of the tick
+    pub effort: f64,
+    /// the tick saturated
+    pub saturated: bool,
+    /// the tick saw a non-finite input
+    pub non_finite_input: bool,
+    /// the tick saw a breached barrier
+    pub barrier_breached: bool,
+    /// `|d_i - d_hat_i|` [N] where the controller estimates `d_i`
+    pub disturbance_error: Option<f64>,
+}
+
+impl RunMetrics {
+    /// An accumulator for `n` agents sampled every `dt` seconds.
+    pub fn new(n: usize, dt: f64) -> Self {
+        let pairs = if n <= PAIR_TABLE_MAX_AGENTS { n * n.saturating_sub(1) / 2 } else { 0 };
+        Self {
+            n,
+            samples: 0,
+            min: None,
+            pair_min: vec![(f64::INFINITY, 0.0); pairs],
+            pair_buffer: Vec::with_capacity(pairs),
+            series: Vec::new(),
+            effort_sum: vec![0.0; n],
+            effort_sq_sum: vec![0.0; n],
+            saturated: vec![0; n],
+            non_finite: vec![0; n],
+            breached: vec![0; n],
+            disturbance_sq_sum: vec![0.0; n],
+            disturbance_final: vec![f64::NAN; n],
+            final_max_velocity_error: 0.0,
+            dt,
+        }
+    }
+
+    /// Adds the sample at `time`; returns the closest pair then.
+    pub fn sample(&mut self, time: f64, agents: &[AgentSample], positions: &[Vec3<f64>], velocities: &[Vec3<f64>]) -> Option<ClosestPair> {
+        self.samples += 1;
+        let table = if self.pair_min.is_empty() { None } else { Some(&mut self.pair_buffer) };
+        let closest = closest_pair(positions, table);
+        if let Some(c) = closest {
+            if self.min.is_none_or(|(m, _)| c.distance < m.distance) {
+                self.min = Some((c, time));
+            }
+            for (k, d) in self.pair_buffer.iter().enumerate() {
+                if *d < self.pair_min[k].0 {
+                    self.pair_min[k] = (*d, time);
+                }
+            }
+        }
+        let mut worst_disturbance = f64::NAN;
+        for (i, a) in agents.iter().enumerate() {
+            self.effort_sum[i] += a.effort;
+            self.effort_sq_sum[i] += a.effort * a.effort;
+            self.saturated[i] += a.saturated as u64;
+            self.non_finite[i] += a.non_finite_input as u64;
+            self.breached[i] += a.barrier_breached as u64;
+            if let Some(e) = a.disturbance_error {
+                self.disturbance_sq_sum[i] += e * e;
+                self.disturbance_final[i] = e;
+                worst_disturbance = if worst_disturbance.is_nan() { e } else { worst_disturbance.max(e) };
+            }
+        }
+        self.series.push(SeriesPoint {
+            time,
+            min_distance: closest.map_or(f64::INFINITY, |c| c.distance),
+            sync_error: sync_error(velocities),
+            disturbance_error: worst_disturbance,
+        });
+        self.final_max_velocity_error = if self.n <= 2000 { max_velocity_error(velocities) } else { f64::NAN };
+        closest
+    }
+
+    /// The time series kept for the claims.
+    pub fn series(&self) -> &[SeriesPoint] {
+        &self.series
+    }
+
+    /// The summary of everything accumulated.
+    pub fn summary(&self) -> RunMetricsSummary {
+        let samples = self.samples.max(1) as f64;
+        let first = self.series.first().copied();
+        let last = self.series.last().copied();
+        let pairs = if self.pair_min.is_empty() {
+            Vec::new()
+        } else {
+            let mut out = Vec::with_capacity(self.pair_min.len());
+            let mut k = 0;
+            for i in 0..self.n {
+                for j in i + 1..self.n {
+                    out.push(PairMinimum { pair: [i, j], distance: self.pair_min[k].0, time: self.pair_min[k].1 });
+                    k += 1;
+                }
+            }
+            out
+        };
+        RunMetricsSummary {
+            samples: self.samples,
+            min_pairwise_distance: self.min.map(|(c, t)| MinDistance { distance: c.distance, pair: c.pair, time: t }),
+            pair_min_distance: pairs,
+            sync_error_initial: first.map_or(0.0, |p| p.sync_error),
+            sync_error_final: last.map_or(0.0, |p| p.sync_error),
+            sync_error_max: self.series.iter().map(|p| p.sync_error).fold(0.0, f64::max),
+            max_velocity_error_final: self.final_max_velocity_error,
+            disturbance_error_rms: self.disturbance_sq_sum.iter().map(|s| (s / samples).sqrt()).collect(),
+            disturbance_error_final: self.disturbance_final.clone(),
+            control_effort_mean: self.effort_sum.iter().map(|s| s / samples).collect(),
+            control_effort_integral_squared: self.effort_sq_sum.iter().map(|s| s * self.dt).collect(),
+            saturated_fraction: self.saturated.iter().map(|c| *c as f64 / samples).collect(),
+            non_finite_input_ticks: self.non_finite.iter().sum(),
+            barrier_breached_ticks: self.breached.iter().sum(),
+        }
+    }
+}
+
+/// The closest approach of the run.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct MinDistance {
+    /// `min_t min_{i<j} E_ij(t)` [m]
+    pub distance: f64,
+    /// the pair
+    pub pair: [usize; 2],
+    /// when [s]
+    pub time: f64,
+}
+
+/// One pair's closest approach.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct PairMinimum {
+    /// the pair
+    pub pair: [usize; 2],
+    /// `min_t E_ij(t)` [m]
+    pub distance: f64,
+    /// when [s]
+    pub time: f64,
+}
+
+/// The metrics section of the run summary.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct RunMetricsSummary {
+    /// control periods sampled
+    pub samples: u64,
+    /// closest approach of any pair
+    pub min_pairwise_distance: Option<MinDistance>,
+    /// closest approach of every pair (up to 64 agents)
+    pub pair_min_distance: Vec<PairMinimum>,
+    /// `mu(0)` [m^2/s^2]
+    pub sync_error_initial: f64,
+    /// `mu(T)` at the end [m^2/s^2]
+    pub sync_error_final: f64,
+    /// `max_t mu(t)` [m^2/s^2]
+    pub sync_error_max: f64,
+    /// `max_{i<j} e_ij(T)` at the end [m/s]
+    pub max_velocity_error_final: f64,
+    /// RMS of `|d_i - d_hat_i|` over the run, per agent [N]
+    pub disturbance_error_rms: Vec<f64>,
+    /// `|d_i - d_hat_i|` at the end, per agent [N]
+    pub disturbance_error_final: Vec<f64>,
+    /// mean control effort per agent (controller-defined units, P0: manoeuvring force [N])
+    pub control_effort_mean: Vec<f64>,
+    /// integral of the squared effort per agent
+    pub control_effort_integral_squared: Vec<f64>,
+    /// fraction of ticks saturated, per agent
+    pub saturated_fraction: Vec<f64>,
+    /// ticks (all agents) that saw a non-finite input
+    pub non_finite_input_ticks: u64,
+    /// ticks (all agents) that saw a breached barrier
+    pub barrier_breached_ticks: u64,
+}

@@ -1,0 +1,20 @@
+//! Scenarios: the TOML files a user writes, deserialised, defaulted and validated before
+//! a run starts. Unknown keys are refused; every error names the file, key, line and column.
+
+pub mod agents;
+pub mod controller_config;
+pub mod document;
+pub mod load;
+pub mod locate;
+pub mod plant_config;
+pub mod sensing;
+pub mod simulation_settings;
+pub mod validate;
+
+pub use agents::AgentConfig;
+pub use controller_config::{CollisionFreeFormationConfig, ControllerConfig, OnboardModelChoice};
+pub use document::Scenario;
+pub use load::ScenarioError;
+pub use plant_config::{DoubleIntegratorConfig, FixedWingConfig, PlantConfig};
+pub use sensing::SensingConfig;
+pub use simulation_settings::SimulationSettings;

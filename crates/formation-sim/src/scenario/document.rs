@@ -1,0 +1,41 @@
+//! The whole scenario file.
+
+use serde::{Deserialize, Serialize};
+
+use super::{AgentConfig, ControllerConfig, PlantConfig, SensingConfig, SimulationSettings};
+use crate::claims::ClaimConfig;
+use crate::network::NetworkConfig;
+use crate::world::DisturbanceConfig;
+
+/// A scenario: what to simulate, with what, and which claims to check.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// short name, used for output folders
+    pub name: String,
+    /// one-line description shown by `formation list`
+    #[serde(default)]
+    pub description: String,
+    /// the paper it reproduces (`P0` ... `P4`), if any
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub paper: Option<String>,
+    /// time, integration, seed, recording
+    pub simulation: SimulationSettings,
+    /// the vehicle model
+    pub plant: PlantConfig,
+    /// the drones
+    pub agents: Vec<AgentConfig>,
+    /// the on-board controller
+    pub controller: ControllerConfig,
+    /// on-board neighbour sensing
+    #[serde(default)]
+    pub sensing: SensingConfig,
+    /// the communication network
+    pub network: NetworkConfig,
+    /// forces and wind
+    #[serde(default)]
+    pub disturbance: DisturbanceConfig,
+    /// the paper's claims, checked at the end of the run
+    #[serde(default)]
+    pub claims: Vec<ClaimConfig>,
+}

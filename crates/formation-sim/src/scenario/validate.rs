@@ -1,0 +1,97 @@
+//! Checks across sections: what makes a run meaningless is refused before it starts.
+
+use formation_core::Vec3;
+
+use super::{ControllerConfig, PlantConfig, Scenario};
+use crate::ConfigError;
+use crate::controllers::build_controller;
+
+/// Every check of the scenario, each error with its key path from the document root.
+pub fn validate(s: &Scenario) -> Result<(), ConfigError> {
+    if s.name.trim().is_empty() {
+        return Err(ConfigError::new("name", "must not be empty"));
+    }
+    s.simulation.validate().map_err(|e| e.within("simulation"))?;
+    s.plant.validate().map_err(|e| e.within("plant"))?;
+    s.sensing.validate().map_err(|e| e.within("sensing"))?;
+    if s.agents.is_empty() {
+        return Err(ConfigError::new("agents", "the scenario has no agents"));
+    }
+    if s.agents.len() > u16::MAX as usize {
+        return Err(ConfigError::new("agents", format!("at most {} agents", u16::MAX)));
+    }
+    for (i, a) in s.agents.iter().enumerate() {
+        a.validate().map_err(|e| e.within(&format!("agents[{i}]")))?;
+    }
+    check_plant_start(s)?;
+    check_initial_separation(s)?;
+    s.network.validate(s.agents.len(), s.simulation.duration).map_err(|e| e.within("network"))?;
+    s.disturbance.validate(s.agents.len()).map_err(|e| e.within("disturbance"))?;
+    if matches!(s.plant, PlantConfig::DoubleIntegrator(_)) && !s.disturbance.wind.is_calm() {
+        return Err(ConfigError::new(
+            "disturbance.wind",
+            "the double integrator has no aerodynamics, so wind cannot act on it: give the disturbance as `forces`",
+        ));
+    }
+    for i in 0..s.agents.len() {
+        build_controller(s, i)?;
+    }
+    if s.controller.needs_strong_connectivity() {
+        check_strong_connectivity(s)?;
+    }
+    for (i, c) in s.claims.iter().enumerate() {
+        c.validate(s).map_err(|e| e.within(&format!("claims[{i}]")))?;
+    }
+    Ok(())
+}
+
+fn check_plant_start(s: &Scenario) -> Result<(), ConfigError> {
+    if let PlantConfig::FixedWingPointMass(p) = &s.plant {
+        for (i, a) in s.agents.iter().enumerate() {
+            let speed = a.initial_velocity().norm();
+            if speed < p.min_speed {
+                return Err(ConfigError::new(
+                    format!("agents[{i}].{}", if a.velocity.is_some() { "velocity" } else { "speed" }),
+                    format!("initial speed {speed:.2} m/s is below the plant's `min_speed` {} m/s: the aircraft would stall", p.min_speed),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+fn check_initial_separation(s: &Scenario) -> Result<(), ConfigError> {
+    let Some(d) = s.controller.safety_distance() else { return Ok(()) };
+    let positions: Vec<Vec3<f64>> = s.agents.iter().map(|a| a.initial_position()).collect();
+    for i in 0..positions.len() {
+        for j in i + 1..positions.len() {
+            let r = (positions[i] - positions[j]).norm();
+            if r <= d {
+                return Err(ConfigError::new(
+                    format!("agents[{j}].position"),
+                    format!("agents {i} and {j} start {r:.2} m apart, inside the safety distance {d} m"),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+fn check_strong_connectivity(s: &Scenario) -> Result<(), ConfigError> {
+    let n = s.agents.len();
+    if n < 2 {
+        return Ok(());
+    }
+    let links = s.network.topology.links(n);
+    if !crate::network::is_strongly_connected(n, &links) {
+        let ControllerConfig::CollisionFreeFormation(_) = &s.controller;
+        return Err(ConfigError::new(
+            "network.topology",
+            format!(
+                "the communication graph is not strongly connected, which `{}` needs (P0 Theorem 2): every drone must reach every other through directed links",
+                s.controller.name()
+            ),
+        ));
+    }
+    Ok(())
+}

@@ -1,0 +1,292 @@
+//! One run: every control period each drone observes, ticks its own controller, the
+//! network carries the broadcasts, and the plant is integrated with the inputs held.
+
+use std::path::PathBuf;
+
+use formation_core::{Actuation, Message, Observation, OwnState, Received, SensedNeighbour, Vec3};
+
+use crate::controllers::{AgentController, TickRecord, build_controller};
+use crate::integrate::{DormandPrince, Integrator, IntegratorKind, Rk4};
+use crate::metrics::run_metrics::AgentSample;
+use crate::metrics::{ClosestPair, RunMetrics};
+use crate::network::Network;
+use crate::plant::{AnyPlant, Plant};
+use crate::record::{AgentFrame, Frame, MetricsFrame, RecordMeta, Recorder};
+use crate::scenario::Scenario;
+use crate::summary::Summary;
+use crate::world::Disturbances;
+use crate::{ConfigError, SimError};
+
+/// Where and how to run, beyond the scenario itself.
+#[derive(Clone, Debug, Default)]
+pub struct RunOptions {
+    /// write the MCAP log here
+    pub log: Option<PathBuf>,
+}
+
+/// A simulation in progress.
+pub struct Simulation {
+    scenario: Scenario,
+    source: String,
+    plant: AnyPlant,
+    controllers: Vec<Box<dyn AgentController>>,
+    network: Network,
+    world: Disturbances,
+    integrator: Integrator,
+    x: Vec<f64>,
+    step: u64,
+    steps: u64,
+    dt: f64,
+    record_every: u64,
+    inputs: Vec<Actuation<f64>>,
+    ticks: Vec<TickRecord>,
+    metrics: RunMetrics,
+    own: Vec<OwnState<f64>>,
+    positions: Vec<Vec3<f64>>,
+    velocities: Vec<Vec3<f64>>,
+    messages: Vec<Message<f64>>,
+    received: Vec<Received<f64>>,
+    sensed: Vec<SensedNeighbour<f64>>,
+    samples: Vec<AgentSample>,
+    estimates: Vec<Option<Vec3<f64>>>,
+    truths: Vec<Vec3<f64>>,
+    sensing_range: f64,
+    log: Option<PathBuf>,
+    recorder: Option<Recorder>,
+    last_closest: Option<ClosestPair>,
+}
+
+impl Simulation {
+    /// Builds the run of a validated scenario. `source` names the scenario file in logs.
+    pub fn new(scenario: Scenario, source: &str, options: RunOptions) -> Result<Self, SimError> {
+        let n = scenario.agents.len();
+        let seed = scenario.simulation.seed;
+        let plant = AnyPlant::from_scenario(&scenario);
+        let controllers = (0..n).map(|i| build_controller(&scenario, i)).collect::<Result<Vec<_>, ConfigError>>()?;
+        let x = plant.initial_state();
+        let own: Vec<OwnState<f64>> = (0..n).map(|i| plant.own_state(&x, i)).collect();
+        let initial: Vec<Message<f64>> = own
+            .iter()
+            .enumerate()
+            .map(|(i, s)| {
+                let mut m = Message::new(i as u16, 0.0, s.position, s.velocity);
+                m.shared = controllers[i].shared(s);
+                m
+            })
+            .collect();
+        let network = Network::new(&scenario.network, n, seed, &initial).map_err(|e| e.within("network"))?;
+        let world = Disturbances::new(&scenario.disturbance, n, seed).map_err(|e| e.within("disturbance"))?;
+        let settings = &scenario.simulation;
+        let integrator = match settings.integrator {
+            IntegratorKind::Rk4 => Integrator::Rk4(Rk4::new(x.len(), settings.physics_substeps)),
+            IntegratorKind::Dopri5 => Integrator::Dopri5(DormandPrince::new(x.len(), settings.rtol, settings.atol)),
+        };
+        let dt = settings.control_period;
+        Ok(Self {
+            steps: settings.steps(),
+            record_every: settings.record_every(),
+            dt,
+            metrics: RunMetrics::new(n, dt),
+            sensing_range: scenario.sensing.range(),
+            scenario,
+            source: source.to_string(),
+            plant,
+            controllers,
+            network,
+            world,
+            integrator,
+            x,
+            step: 0,
+            inputs: vec![Actuation::Force(Vec3::zeros()); n],
+            ticks: vec![TickRecord::default(); n],
+            own,
+            positions: vec![Vec3::zeros(); n],
+            velocities: vec![Vec3::zeros(); n],
+            messages: initial,
+            received: Vec::with_capacity(n),
+            sensed: Vec::with_capacity(n),
+            samples: Vec::with_capacity(n),
+            estimates: vec![None; n],
+            truths: vec![Vec3::zeros(); n],
+            log: options.log,
+            recorder: None,
+            last_closest: None,
+        })
+    }
+
+    /// Simulated time [s].
+    pub fn time(&self) -> f64 {
+        self.step as f64 * self.dt
+    }
+
+    /// Control periods done and in all.
+    pub fn progress(&self) -> (u64, u64) {
+        (self.step, self.steps)
+    }
+
+    /// True once the scenario's duration is reached.
+    pub fn is_finished(&self) -> bool {
+        self.step >= self.steps
+    }
+
+    /// The scenario being run.
+    pub fn scenario(&self) -> &Scenario {
+        &self.scenario
+    }
+
+    /// The plant's state vector.
+    pub fn state(&self) -> &[f64] {
+        &self.x
+    }
+
+    /// Drone `i`'s true navigation state.
+    pub fn own_state(&self, i: usize) -> OwnState<f64> {
+        self.plant.own_state(&self.x, i)
+    }
+
+    /// The metrics accumulated so far.
+    pub fn metrics(&self) -> &RunMetrics {
+        &self.metrics
+    }
+
+    /// Advances one control period.
+    pub fn step(&mut self) -> Result<(), SimError> {
+        let t = self.time();
+        let n = self.controllers.len();
+        for i in 0..n {
+            self.own[i] = self.plant.own_state(&self.x, i);
+            self.positions[i] = self.own[i].position;
+            self.velocities[i] = self.own[i].velocity;
+            let mut m = Message::new(i as u16, t, self.own[i].position, self.own[i].velocity);
+            m.shared = self.controllers[i].shared(&self.own[i]);
+            self.messages[i] = m;
+        }
+        self.network.broadcast(t, &self.messages);
+        self.world.advance_to(t);
+        for i in 0..n {
+            self.estimates[i] = self.controllers[i].disturbance_estimate();
+            self.network.receive(t, i, &mut self.received);
+            self.sense_neighbours(i);
+            let observation = Observation {
+                time: t,
+                own: self.own[i],
+                received: &self.received,
+                sensed: &self.sensed,
+                obstacles: &[],
+                target: None,
+            };
+            self.controllers[i].tick(&observation, self.dt, &mut self.ticks[i]);
+            if let Some(a) = self.ticks[i].actuation {
+                self.inputs[i] = a;
+            }
+        }
+        self.sample_metrics(t);
+        if self.log.is_some() && self.step % self.record_every == 0 {
+            self.record_frame(t)?;
+        }
+        self.integrator
+            .advance(&self.plant, t, &mut self.x, &self.inputs, &self.world, self.dt)
+            .map_err(|e| SimError::Integration { time: e.time, reason: e.reason })?;
+        self.step += 1;
+        self.plant.check(&self.x).map_err(|f| SimError::Diverged { time: self.time(), agent: f.agent, reason: f.reason })?;
+        Ok(())
+    }
+
+    /// Runs to the end, calling `progress(done, total)` every control period.
+    pub fn run(&mut self, progress: &mut dyn FnMut(u64, u64)) -> Result<(), SimError> {
+        while !self.is_finished() {
+            self.step()?;
+            progress(self.step, self.steps);
+        }
+        Ok(())
+    }
+
+    /// Closes the log and builds the summary of the run so far.
+    pub fn finish(mut self) -> Result<Summary, SimError> {
+        if let Some(r) = self.recorder.take() {
+            r.finish()?;
+        }
+        Ok(Summary::new(&self.scenario, &self.source, &self.metrics, self.network.stats(), self.integrator.stats(), self.time()))
+    }
+
+    /// The neighbours drone `i`'s own sensors see (current relative states within range).
+    fn sense_neighbours(&mut self, i: usize) {
+        self.sensed.clear();
+        let range2 = self.sensing_range * self.sensing_range;
+        let (p_i, v_i) = (self.positions[i], self.velocities[i]);
+        for (j, (p_j, v_j)) in self.positions.iter().zip(&self.velocities).enumerate() {
+            if j == i {
+                continue;
+            }
+            let rel = p_i - p_j;
+            if rel.norm_squared() <= range2 {
+                self.sensed.push(SensedNeighbour { id: j as u16, relative_position: rel, relative_velocity: v_i - v_j });
+            }
+        }
+    }
+
+    fn sample_metrics(&mut self, t: f64) {
+        self.samples.clear();
+        for i in 0..self.controllers.len() {
+            self.truths[i] = self.plant.unknown_force(t, &self.x, i, &self.inputs[i], &self.world);
+            let tick = &self.ticks[i];
+            self.samples.push(AgentSample {
+                position: self.positions[i],
+                velocity: self.velocities[i],
+                effort: tick.effort,
+                saturated: tick.flags.saturated,
+                non_finite_input: tick.flags.non_finite_input,
+                barrier_breached: tick.flags.barrier_breached,
+                disturbance_error: self.estimates[i].map(|d_hat| (self.truths[i] - d_hat).norm()),
+            });
+        }
+        self.last_closest = self.metrics.sample(t, &self.samples, &self.positions, &self.velocities);
+    }
+
+    fn record_frame(&mut self, t: f64) -> Result<(), SimError> {
+        if self.recorder.is_none() {
+            let Some(path) = self.log.as_ref() else { return Ok(()) };
+            let meta = RecordMeta {
+                scenario: self.scenario.name.clone(),
+                source: self.source.clone(),
+                seed: self.scenario.simulation.seed,
+                agent_count: self.controllers.len(),
+                safety_distance: self.scenario.controller.safety_distance().unwrap_or(0.0),
+                controller: self.scenario.controller.name().to_string(),
+                plant: self.plant.name().to_string(),
+                term_names: self.ticks.first().map(|t| t.names.iter().map(|s| s.to_string()).collect()).unwrap_or_default(),
+            };
+            self.recorder = Some(Recorder::create(path, &meta)?);
+        }
+        let agents = (0..self.controllers.len())
+            .map(|i| {
+                let tick = &self.ticks[i];
+                AgentFrame {
+                    position: self.own[i].position.into(),
+                    velocity: self.own[i].velocity.into(),
+                    attitude: self.own[i].attitude.into(),
+                    command: self.inputs[i].as_vec3().into(),
+                    terms: tick.terms.clone(),
+                    disturbance: self.truths[i].into(),
+                    disturbance_estimate: self.estimates[i].map(Into::into),
+                    saturated: tick.flags.saturated,
+                    non_finite_input: tick.flags.non_finite_input,
+                    barrier_breached: tick.flags.barrier_breached,
+                }
+            })
+            .collect();
+        let point = self.metrics.series().last().copied();
+        let metrics = MetricsFrame {
+            min_distance: self.last_closest.map_or(f64::INFINITY, |c| c.distance),
+            min_pair: self.last_closest.map_or([0, 0], |c| c.pair),
+            sync_error: point.map_or(0.0, |p| p.sync_error),
+            formation_error: None,
+            disturbance_error: self.samples.iter().filter_map(|s| s.disturbance_error).collect(),
+            link_count: self.network.link_count(),
+        };
+        if let Some(r) = self.recorder.as_mut() {
+            r.write(&Frame { time: t, agents, metrics })?;
+        }
+        Ok(())
+    }
+}

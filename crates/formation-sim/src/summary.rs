@@ -1,0 +1,82 @@
+//! The run summary (`summary.json`): every metric and each claim with its measured value.
+//! It holds no wall-clock time, so two runs with the same scenario and seed give the same bytes.
+
+use serde::Serialize;
+
+use crate::claims::ClaimResult;
+use crate::integrate::IntegrationStats;
+use crate::metrics::{RunMetrics, RunMetricsSummary};
+use crate::network::NetworkStats;
+use crate::scenario::Scenario;
+
+/// What a run did and how it measured up.
+#[derive(Clone, Debug, Serialize)]
+pub struct Summary {
+    /// scenario name
+    pub scenario: String,
+    /// scenario file
+    pub source: String,
+    /// paper reproduced, if any
+    pub paper: Option<String>,
+    /// seed of the random streams
+    pub seed: u64,
+    /// simulated time [s]
+    pub simulated_time: f64,
+    /// control period [s]
+    pub control_period: f64,
+    /// number of drones
+    pub agents: usize,
+    /// controller name
+    pub controller: String,
+    /// plant name
+    pub plant: String,
+    /// every metric
+    pub metrics: RunMetricsSummary,
+    /// the scenario's claims, checked
+    pub claims: Vec<ClaimResult>,
+    /// claims that hold
+    pub claims_passed: usize,
+    /// claims that do not
+    pub claims_failed: usize,
+    /// communication counters
+    pub network: NetworkStats,
+    /// integrator counters
+    pub integration: IntegrationStats,
+}
+
+impl Summary {
+    /// The summary of a run of `scenario` that reached `simulated_time`.
+    pub fn new(
+        scenario: &Scenario,
+        source: &str,
+        metrics: &RunMetrics,
+        network: NetworkStats,
+        integration: IntegrationStats,
+        simulated_time: f64,
+    ) -> Self {
+        let claims: Vec<ClaimResult> = scenario.claims.iter().map(|c| c.check(metrics)).collect();
+        let claims_passed = claims.iter().filter(|c| c.pass).count();
+        Self {
+            scenario: scenario.name.clone(),
+            source: source.to_string(),
+            paper: scenario.paper.clone(),
+            seed: scenario.simulation.seed,
+            simulated_time,
+            control_period: scenario.simulation.control_period,
+            agents: scenario.agents.len(),
+            controller: scenario.controller.name().to_string(),
+            plant: scenario.plant.name().to_string(),
+            metrics: metrics.summary(),
+            claims_failed: claims.len() - claims_passed,
+            claims_passed,
+            claims,
+            network,
+            integration,
+        }
+    }
+
+    /// Pretty JSON.
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"))
+    }
+}
