@@ -11,6 +11,7 @@ pub mod controllers;
 pub mod error;
 pub mod integrate;
 pub mod metrics;
+pub mod network;
 pub mod plant;
 pub mod rng;
 pub mod scenario;
