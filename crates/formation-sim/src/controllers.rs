@@ -28,7 +28,7 @@ pub struct TickRecord {
 
 /// A drone's controller as the simulator sees it.
 pub trait AgentController: Send {
-    /// One tick; fills `out` (its `terms` buffer is reused).
+    /// One tick; fills `out` (its `names` and `terms` buffers are reused).
     fn tick(&mut self, observation: &Observation<'_, f64>, dt: f64, out: &mut TickRecord);
     /// The controller-specific part of the next broadcast.
     fn shared(&self, own: &OwnState<f64>) -> [f64; SHARED_LEN];
@@ -48,34 +48,6 @@ impl<C: Controller<f64> + Send> AgentController for C {
             out.names.push(name);
             out.terms.push([v.x, v.y, v.z]);
         });
-    }
-
-    fn shared(&self, own: &OwnState<f64>) -> [f64; SHARED_LEN];
-    /// The disturbance estimate [N], where there is an observer.
-    fn disturbance_estimate(&self) -> Option<Vec3<f64>>;
-}
-
-impl<C: Controller<f64> + Send> AgentController for C {
-    fn tick(&mut self, observation: &Observation<'_, f64>, dt: f64, out: &mut TickRecord) {
-        let output = Controller::tick(self, observation, dt);
-        out.actuation = Some(C::actuation(&output));
-        out.flags = C::flags(&output);
-        out.effort = C::effort(&output);
-        out.terms.clear();
-        out.names.clear();
-        C::terms(&output, &mut |name, v| {
-            out.names.push(name);
-            out.terms.push([v.x, v.y, v.z]);
-        });
-    }
-
-    fn term_names(&self) -> Vec<&'static str> {
-        // the names are fixed per controller type: read them off a dry tick of a copy-free sink
-        let mut names = Vec::new();
-        if let Some(sample) = self.sample_output() {
-            C::terms(&sample, &mut |name, _| names.push(name));
-        }
-        names
     }
 
     fn shared(&self, own: &OwnState<f64>) -> [f64; SHARED_LEN] {
@@ -107,10 +79,9 @@ pub fn build_controller(s: &Scenario, i: usize) -> Result<Box<dyn AgentControlle
                 disturbance_sign: c.disturbance_sign,
             };
             let key = s.controller.key();
-            let at = |block: &str| move |e: ParamError| param_error(s, i, &format!("{key}.{block}"), e);
-            Eso::new(c.eso, agent.mass).map_err(at("eso"))?;
-            AntiWindup::new(c.anti_windup).map_err(at("anti_windup"))?;
-            BarrierPotential::new(c.barrier).map_err(at("barrier"))?;
+            Eso::new(c.eso, agent.mass).map_err(|e| param_error(s, i, &format!("{key}.eso"), e))?;
+            AntiWindup::new(c.anti_windup).map_err(|e| param_error(s, i, &format!("{key}.anti_windup"), e))?;
+            BarrierPotential::new(c.barrier).map_err(|e| param_error(s, i, &format!("{key}.barrier"), e))?;
             let mut ctrl = CollisionFreeFormation::new(params).map_err(|e| match e.parameter() {
                 "mass" => param_error(s, i, &format!("agents[{i}]"), e),
                 "max_force" | "formation_gain" => param_error(s, i, &key, e),

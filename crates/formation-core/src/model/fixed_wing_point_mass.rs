@@ -95,7 +95,7 @@ pub struct WindAxes<T: Real> {
 /// (`V_h = 0`) the heading axis is taken as `e_y`.
 pub fn wind_axes<T: Real>(velocity: &Vec3<T>) -> Option<WindAxes<T>> {
     let speed = velocity.norm();
-    if !(speed > cst(1e-6)) {
+    if !speed.is_finite() || speed <= cst(1e-6) {
         return None;
     }
     let e_v = velocity / speed;

@@ -62,7 +62,7 @@ pub struct LinkInfo {
 }
 
 /// Totals over the run so far.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct NetworkStats {
     /// broadcast instants (every agent broadcasts at each)
     pub broadcasts: u64,

@@ -2,7 +2,7 @@
 
 use formation_core::Vec3;
 
-use super::{ControllerConfig, PlantConfig, Scenario};
+use super::{PlantConfig, Scenario};
 use crate::ConfigError;
 use crate::controllers::build_controller;
 
@@ -82,9 +82,8 @@ fn check_strong_connectivity(s: &Scenario) -> Result<(), ConfigError> {
     if n < 2 {
         return Ok(());
     }
-    let links = s.network.topology.links(n);
+    let links = s.network.topology.links(n).map_err(|e| e.within("network.topology"))?;
     if !crate::network::is_strongly_connected(n, &links) {
-        let ControllerConfig::CollisionFreeFormation(_) = &s.controller;
         return Err(ConfigError::new(
             "network.topology",
             format!(
