@@ -7,5 +7,6 @@
 
 pub mod config_error;
 pub mod rng;
+pub mod world;
 
 pub use config_error::ConfigError;

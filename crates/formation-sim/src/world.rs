@@ -1,0 +1,17 @@
+//! The world around the drones. So far its disturbance side: explicit force disturbances
+//! `d_i` (P0, P1) and the wind at each drone (mean, gusts, Dryden turbulence).
+//!
+//! Frames and units: inertial frame with x east, y north, z up; forces in N, wind in m/s,
+//! time in s. Everything is deterministic for a given seed.
+
+pub mod agent_selector;
+pub mod disturbance;
+pub mod dryden;
+pub mod gust;
+pub mod profile;
+
+pub use agent_selector::AgentSelector;
+pub use disturbance::{DisturbanceConfig, Disturbances, ForceDisturbance, WindConfig};
+pub use dryden::{DrydenConfig, DrydenFilter, DrydenParameters, DrydenStream, DrydenTurbulence, TurbulenceIntensity};
+pub use gust::one_minus_cosine;
+pub use profile::VectorProfile;
