@@ -17,6 +17,7 @@ pub mod rng;
 pub mod scenario;
 pub mod simulation;
 pub mod summary;
+pub mod world;
 
 pub use config_error::ConfigError;
 pub use error::SimError;
