@@ -23,3 +23,13 @@ impl Environment for CalmAir {
         Vec3::zeros()
     }
 }
+
+impl Environment for crate::world::Disturbances {
+    fn force(&self, agent: usize, t: f64) -> Vec3<f64> {
+        crate::world::Disturbances::force(self, agent, t)
+    }
+
+    fn wind(&self, agent: usize, t: f64) -> Vec3<f64> {
+        crate::world::Disturbances::wind(self, agent, t)
+    }
+}

@@ -27,7 +27,7 @@ pub fn validate(s: &Scenario) -> Result<(), ConfigError> {
     check_initial_separation(s)?;
     s.network.validate(s.agents.len(), s.simulation.duration).map_err(|e| e.within("network"))?;
     s.disturbance.validate(s.agents.len()).map_err(|e| e.within("disturbance"))?;
-    if matches!(s.plant, PlantConfig::DoubleIntegrator(_)) && !s.disturbance.wind.is_calm() {
+    if matches!(s.plant, PlantConfig::DoubleIntegrator(_)) && !is_calm(&s.disturbance.wind) {
         return Err(ConfigError::new(
             "disturbance.wind",
             "the double integrator has no aerodynamics, so wind cannot act on it: give the disturbance as `forces`",
@@ -93,4 +93,9 @@ fn check_strong_connectivity(s: &Scenario) -> Result<(), ConfigError> {
         ));
     }
     Ok(())
+}
+
+/// True when the wind section asks for no wind at all.
+fn is_calm(wind: &crate::world::WindConfig) -> bool {
+    wind.mean == [0.0; 3] && wind.gusts.is_empty() && wind.turbulence.is_none()
 }
