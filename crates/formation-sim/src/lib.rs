@@ -6,6 +6,7 @@
 //! only what that drone would: its state, the messages that reached it, its sensors.
 
 pub mod config_error;
+pub mod record;
 pub mod rng;
 
 pub use config_error::ConfigError;

@@ -1,0 +1,39 @@
+//! Recording a run to MCAP, for Foxglove's 3D view and for the Python `mcap` reader.
+//!
+//! Every channel is JSON (`message_encoding` `json`) with a JSON Schema (`jsonschema`):
+//!
+//! | topic | schema | per frame |
+//! | --- | --- | --- |
+//! | `/scene` | `foxglove.SceneUpdate` | one entity `agent/<i>` per agent: safety sphere, body, velocity arrow, label |
+//! | `/swarm/state` | `formation.SwarmState` | every agent's state, command, command terms and flags, as `(N, 3)` rows |
+//! | `/metrics` | `formation.Metrics` | minimum distance and pair, sync error, formation error, disturbance errors, links |
+//! | `/meta` | `formation.Meta` | once, at t = 0: the [`RecordMeta`] (also the metadata record `formation`) |
+//!
+//! Log and publish times are the simulation time in nanoseconds. The file has zstd chunks
+//! (the mcap crate's default), message indexes and a summary section.
+//!
+//! **Determinism**: identical inputs give byte-identical files: no wall-clock time, a fixed
+//! library string, JSON from structs in declaration order, single-threaded compression.
+//!
+//! **Non-finite numbers** are never written as invalid JSON: in `/swarm/state` rows and in
+//! `/metrics` `disturbance_error` they are `null` (declared nullable in the schemas); the
+//! `/metrics` scalars are left out instead; an agent with a non-finite position has an empty
+//! `/scene` entity. The private `schema` module explains why nullable fields sit under `patternProperties`.
+
+mod error;
+mod foxglove;
+mod frame;
+mod meta;
+mod metrics;
+mod recorder;
+mod schema;
+mod swarm_state;
+mod time;
+
+pub use error::RecordError;
+pub use foxglove::{BODY_DIAMETER, SCENE_UPDATE};
+pub use frame::{AgentFrame, Frame, MetricsFrame};
+pub use meta::{META, METADATA_NAME, RecordMeta};
+pub use metrics::METRICS;
+pub use recorder::{META_TOPIC, METRICS_TOPIC, RecordStats, Recorder, SCENE_TOPIC, SWARM_STATE_TOPIC};
+pub use swarm_state::SWARM_STATE;

@@ -1,0 +1,601 @@
+//! The recorder: a simulation run, frame by frame, into one MCAP file.
+
+use std::collections::BTreeMap;
+use std::fs::File;
+use std::io::BufWriter;
+use std::path::{Path, PathBuf};
+
+use mcap::records::{MessageHeader, Metadata};
+use mcap::{WriteOptions, Writer};
+use serde::Serialize;
+
+use super::foxglove::{SCENE_UPDATE, scene_update, scene_update_schema};
+use super::meta::{META, METADATA_NAME, meta_schema};
+use super::metrics::{METRICS, Metrics, metrics_schema};
+use super::schema::to_text;
+use super::swarm_state::{SWARM_STATE, SwarmState, swarm_state_schema};
+use super::time::{Stamp, nanos};
+use super::{Frame, RecordError, RecordMeta};
+
+/// Topic of the Foxglove 3D scene (`foxglove.SceneUpdate`).
+pub const SCENE_TOPIC: &str = "/scene";
+/// Topic of the per-agent state (`formation.SwarmState`).
+pub const SWARM_STATE_TOPIC: &str = "/swarm/state";
+/// Topic of the swarm-wide metrics (`formation.Metrics`).
+pub const METRICS_TOPIC: &str = "/metrics";
+/// Topic of the run's description (`formation.Meta`), one message at t = 0.
+pub const META_TOPIC: &str = "/meta";
+
+/// Message encoding of every channel.
+const MESSAGE_ENCODING: &str = "json";
+/// Schema encoding of every schema.
+const SCHEMA_ENCODING: &str = "jsonschema";
+
+/// Writes a run to an MCAP file: [`create`](Self::create), [`write`](Self::write) every
+/// frame, then [`finish`](Self::finish). Identical inputs give byte-identical files.
+///
+/// Dropping a recorder without `finish` still tries to complete the file, ignoring errors.
+pub struct Recorder {
+    sink: Sink,
+    meta: RecordMeta,
+    channels: Channels,
+    /// log time of the last frame written [ns]
+    last_nanos: Option<u64>,
+    /// frames written so far (wrapping), the sequence number of the next
+    frames: u32,
+}
+
+/// The MCAP writer with the file's path (for errors) and a reused encoding buffer.
+struct Sink {
+    path: PathBuf,
+    writer: Writer<BufWriter<File>>,
+    buffer: Vec<u8>,
+}
+
+impl core::fmt::Debug for Recorder {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.debug_struct("Recorder")
+            .field("path", &self.sink.path)
+            .field("frames", &self.frames)
+            .finish_non_exhaustive()
+    }
+}
+
+/// Channel ids of the four topics.
+struct Channels {
+    meta: u16,
+    scene: u16,
+    state: u16,
+    metrics: u16,
+}
+
+/// What [`Recorder::finish`] wrote.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct RecordStats {
+    /// messages on all channels
+    pub messages: u64,
+    /// size of the file [bytes]
+    pub bytes: u64,
+}
+
+impl Recorder {
+    /// Creates (or truncates) the file at `path` and writes the header, the metadata record
+    /// `formation`, the schemas and the channels.
+    pub fn create(path: &Path, meta: &RecordMeta) -> Result<Self, RecordError> {
+        if let Some(reason) = meta.problem() {
+            return Err(RecordError::InvalidMeta {
+                path: path.to_path_buf(),
+                reason,
+            });
+        }
+        let file = File::create(path).map_err(|source| RecordError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        let options = WriteOptions::new()
+            // fixed: no host name, no date; changes only with these crates' versions
+            .library(format!(
+                "formation-sim/{} {}",
+                env!("CARGO_PKG_VERSION"),
+                mcap::LIBRARY_IDENTIFIER
+            ))
+            // zstd's multi-threaded output differs from its single-threaded one, and the
+            // default thread count is the machine's: fix it so every machine writes the same bytes
+            .compression_threads(0);
+        let mcap_error = |e| RecordError::mcap(path, e);
+        let mut writer = options.create(BufWriter::new(file)).map_err(mcap_error)?;
+        // before the schemas and channels, which open the first chunk: writing metadata
+        // closes the open chunk, and would leave one holding no message
+        writer
+            .write_metadata(&Metadata {
+                name: METADATA_NAME.to_string(),
+                metadata: meta.metadata(),
+            })
+            .map_err(mcap_error)?;
+        let mut channel = |topic: &str, name: &str, schema: serde_json::Value| -> Result<u16, RecordError> {
+            let schema_id = writer
+                .add_schema(name, SCHEMA_ENCODING, &to_text(&schema))
+                .map_err(mcap_error)?;
+            writer
+                .add_channel(schema_id, topic, MESSAGE_ENCODING, &BTreeMap::new())
+                .map_err(mcap_error)
+        };
+        let channels = Channels {
+            meta: channel(META_TOPIC, META, meta_schema())?,
+            scene: channel(SCENE_TOPIC, SCENE_UPDATE, scene_update_schema())?,
+            state: channel(
+                SWARM_STATE_TOPIC,
+                SWARM_STATE,
+                swarm_state_schema(meta.agent_count, &meta.term_names),
+            )?,
+            metrics: channel(METRICS_TOPIC, METRICS, metrics_schema())?,
+        };
+        Ok(Self {
+            sink: Sink {
+                path: path.to_path_buf(),
+                writer,
+                buffer: Vec::new(),
+            },
+            meta: meta.clone(),
+            channels,
+            last_nanos: None,
+            frames: 0,
+        })
+    }
+
+    /// Writes one frame: its `/scene`, `/swarm/state` and `/metrics` messages, logged at the
+    /// frame's time, preceded on the first call by the `/meta` message at t = 0.
+    ///
+    /// The frame must have `agent_count` agents, each with one term per term name, one or no
+    /// `disturbance_error` per agent, a `min_pair` of agent indices, and a time later than
+    /// the previous frame's (after rounding to nanoseconds).
+    pub fn write(&mut self, frame: &Frame) -> Result<(), RecordError> {
+        let log_time = self.check(frame).map_err(|reason| RecordError::InvalidFrame {
+            path: self.sink.path.clone(),
+            time: frame.time,
+            reason,
+        })?;
+        let (sink, channels, meta) = (&mut self.sink, &self.channels, &self.meta);
+        if self.last_nanos.is_none() {
+            sink.message(channels.meta, META_TOPIC, 0, 0, meta)?;
+        }
+        let sequence = self.frames;
+        let scene = scene_update(frame, meta.safety_distance, Stamp::from_nanos(log_time));
+        sink.message(channels.scene, SCENE_TOPIC, sequence, log_time, &scene)?;
+        let state = SwarmState::new(frame, &meta.term_names);
+        sink.message(channels.state, SWARM_STATE_TOPIC, sequence, log_time, &state)?;
+        let metrics = Metrics::new(frame.time, &frame.metrics);
+        sink.message(channels.metrics, METRICS_TOPIC, sequence, log_time, &metrics)?;
+        self.last_nanos = Some(log_time);
+        self.frames = self.frames.wrapping_add(1);
+        Ok(())
+    }
+
+    /// Writes the summary section and the footer, and closes the file.
+    pub fn finish(self) -> Result<RecordStats, RecordError> {
+        let Sink { path, mut writer, .. } = self.sink;
+        let summary = writer.finish().map_err(|e| RecordError::mcap(&path, e))?;
+        let file = writer.into_inner().into_inner().map_err(|e| RecordError::Io {
+            path: path.clone(),
+            source: e.into_error(),
+        })?;
+        let bytes = file
+            .metadata()
+            .map_err(|source| RecordError::Io {
+                path: path.clone(),
+                source,
+            })?
+            .len();
+        let messages = summary.stats.map_or(0, |s| s.message_count);
+        Ok(RecordStats { messages, bytes })
+    }
+
+    /// The log time of `frame` [ns], or why the frame cannot be recorded.
+    fn check(&self, frame: &Frame) -> Result<u64, String> {
+        let log_time = nanos(frame.time).ok_or("the time must be finite, non-negative and below 584 years")?;
+        if let Some(last) = self.last_nanos
+            && log_time <= last
+        {
+            return Err(format!("the time must be later than the previous frame's ({last} ns)"));
+        }
+        let (n, terms) = (self.meta.agent_count, self.meta.term_names.len());
+        if frame.agents.len() != n {
+            return Err(format!("{} agents, the recording has {n}", frame.agents.len()));
+        }
+        if let Some((i, agent)) = frame.agents.iter().enumerate().find(|(_, a)| a.terms.len() != terms) {
+            return Err(format!(
+                "agent {i} has {} command terms, term_names has {terms}",
+                agent.terms.len()
+            ));
+        }
+        let errors = frame.metrics.disturbance_error.len();
+        if errors != 0 && errors != n {
+            return Err(format!("{errors} disturbance errors for {n} agents"));
+        }
+        if frame.metrics.min_pair.iter().any(|&i| i >= n) {
+            return Err(format!("min_pair {:?} is not a pair of agents", frame.metrics.min_pair));
+        }
+        Ok(log_time)
+    }
+}
+
+impl Sink {
+    /// Encodes `message` as JSON and writes it on `channel`.
+    fn message(
+        &mut self,
+        channel: u16,
+        topic: &'static str,
+        sequence: u32,
+        log_time: u64,
+        message: &impl Serialize,
+    ) -> Result<(), RecordError> {
+        self.buffer.clear();
+        serde_json::to_writer(&mut self.buffer, message).map_err(|source| RecordError::Json {
+            path: self.path.clone(),
+            topic,
+            source,
+        })?;
+        let header = MessageHeader {
+            channel_id: channel,
+            sequence,
+            log_time,
+            publish_time: log_time,
+        };
+        self.writer
+            .write_to_known_channel(&header, &self.buffer)
+            .map_err(|e| RecordError::mcap(&self.path, e))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::collections::BTreeMap;
+
+    use serde::Deserialize;
+    use serde_json::Value;
+
+    use super::super::schema::check::validate;
+    use super::super::{AgentFrame, MetricsFrame};
+    use super::*;
+
+    const TERMS: [&str; 3] = ["consensus", "repulsion", "anti_windup"];
+
+    fn meta(agent_count: usize) -> RecordMeta {
+        RecordMeta {
+            scenario: "p0_three_agents".into(),
+            source: "scenarios/p0.toml".into(),
+            seed: 42,
+            agent_count,
+            safety_distance: 8.0,
+            controller: "collision_free_formation".into(),
+            plant: "fixed_wing_point_mass".into(),
+            term_names: TERMS.iter().map(|t| t.to_string()).collect(),
+        }
+    }
+
+    /// `count` frames 0.1 s apart of `agents` agents on circles; agent 0 has no observer.
+    fn frames(count: usize, agents: usize) -> Vec<Frame> {
+        (0..count)
+            .map(|k| {
+                let t = 0.1 * k as f64;
+                let agent_frames: Vec<AgentFrame> = (0..agents)
+                    .map(|i| {
+                        let phase = t + i as f64;
+                        let wave = |a: f64| [a * phase.cos(), a * phase.sin(), 0.1 * a];
+                        AgentFrame {
+                            position: [30.0 * i as f64 + 5.0 * phase.cos(), 5.0 * phase.sin(), 100.0],
+                            velocity: [-5.0 * phase.sin(), 5.0 * phase.cos(), 0.0],
+                            attitude: [0.0, 0.01 * phase, phase % 6.0],
+                            command: wave(2.0),
+                            terms: vec![wave(1.0), wave(0.5), wave(0.25)],
+                            disturbance: [0.3, -0.2, 0.0],
+                            disturbance_estimate: (i > 0).then_some([0.29, -0.21, 0.01]),
+                            saturated: k % 7 == i,
+                            non_finite_input: false,
+                            barrier_breached: k == 10 && i == 1,
+                        }
+                    })
+                    .collect();
+                let disturbance_error = (0..agents).map(|i| if i == 0 { 0.0 } else { 0.014 }).collect();
+                Frame {
+                    time: t,
+                    agents: agent_frames,
+                    metrics: MetricsFrame {
+                        min_distance: 25.0 - 0.1 * k as f64,
+                        min_pair: [0, 1],
+                        sync_error: 1.0 / (1.0 + t),
+                        formation_error: (k > 0).then_some(2.0 / (1.0 + t)),
+                        disturbance_error,
+                        link_count: 2 * agents,
+                    },
+                }
+            })
+            .collect()
+    }
+
+    fn temp_path(name: &str) -> PathBuf {
+        std::env::temp_dir().join(format!("formation-record-{}-{name}.mcap", std::process::id()))
+    }
+
+    fn record(path: &Path, meta: &RecordMeta, frames: &[Frame]) -> RecordStats {
+        let mut recorder = Recorder::create(path, meta).expect("create");
+        for frame in frames {
+            recorder.write(frame).expect("write");
+        }
+        recorder.finish().expect("finish")
+    }
+
+    /// `/swarm/state` as a reader decodes it.
+    #[derive(Debug, PartialEq, Deserialize, serde::Serialize)]
+    #[serde(deny_unknown_fields)]
+    struct StateBack {
+        time: f64,
+        positions: Vec<[f64; 3]>,
+        velocities: Vec<[f64; 3]>,
+        attitudes: Vec<[f64; 3]>,
+        commands: Vec<[f64; 3]>,
+        terms: BTreeMap<String, Vec<[f64; 3]>>,
+        disturbances: Vec<[f64; 3]>,
+        disturbance_estimates: Vec<Option<[f64; 3]>>,
+        saturated: Vec<bool>,
+        non_finite_input: Vec<bool>,
+        barrier_breached: Vec<bool>,
+    }
+
+    impl StateBack {
+        fn of(frame: &Frame) -> Self {
+            let rows = |f: fn(&AgentFrame) -> [f64; 3]| frame.agents.iter().map(f).collect();
+            let flags = |f: fn(&AgentFrame) -> bool| frame.agents.iter().map(f).collect();
+            let terms = TERMS
+                .iter()
+                .enumerate()
+                .map(|(k, name)| (name.to_string(), frame.agents.iter().map(|a| a.terms[k]).collect()))
+                .collect();
+            Self {
+                time: frame.time,
+                positions: rows(|a| a.position),
+                velocities: rows(|a| a.velocity),
+                attitudes: rows(|a| a.attitude),
+                commands: rows(|a| a.command),
+                terms,
+                disturbances: rows(|a| a.disturbance),
+                disturbance_estimates: frame.agents.iter().map(|a| a.disturbance_estimate).collect(),
+                saturated: flags(|a| a.saturated),
+                non_finite_input: flags(|a| a.non_finite_input),
+                barrier_breached: flags(|a| a.barrier_breached),
+            }
+        }
+    }
+
+    /// `a == b` up to one rounding of every number: serde_json (without its
+    /// `float_roundtrip` feature) may parse the last bit off; the text itself is exact
+    /// (compared byte for byte above) and Python's `json` reads it back exactly.
+    fn assert_close(a: &StateBack, b: &StateBack) {
+        fn close(a: &Value, b: &Value) -> bool {
+            match (a, b) {
+                (Value::Number(x), Value::Number(y)) => {
+                    let (x, y) = (x.as_f64().unwrap_or(f64::NAN), y.as_f64().unwrap_or(f64::NAN));
+                    (x - y).abs() <= 2.0 * f64::EPSILON * x.abs().max(y.abs())
+                }
+                (Value::Array(x), Value::Array(y)) => x.len() == y.len() && x.iter().zip(y).all(|(x, y)| close(x, y)),
+                (Value::Object(x), Value::Object(y)) => {
+                    x.len() == y.len() && x.iter().zip(y).all(|((kx, x), (ky, y))| kx == ky && close(x, y))
+                }
+                _ => a == b,
+            }
+        }
+        let value = |s: &StateBack| serde_json::to_value(s).expect("serialisable");
+        assert!(close(&value(a), &value(b)), "{a:?}\n!=\n{b:?}");
+    }
+
+    #[test]
+    fn record_reads_back_with_four_channels_and_the_written_state() {
+        let path = temp_path("readback");
+        let (meta, frames) = (meta(3), frames(50, 3));
+        let stats = record(&path, &meta, &frames);
+        let bytes = std::fs::read(&path).expect("read back");
+        assert_eq!(
+            stats,
+            RecordStats {
+                messages: 1 + 3 * 50,
+                bytes: bytes.len() as u64
+            }
+        );
+
+        let mut counts: BTreeMap<String, usize> = BTreeMap::new();
+        let mut last_time: BTreeMap<String, u64> = BTreeMap::new();
+        for message in mcap::MessageStream::new(&bytes).expect("an MCAP file") {
+            let message = message.expect("a valid message");
+            let channel = &message.channel;
+            let schema = channel.schema.as_ref().expect("every channel has a schema");
+            let expected_schema = match channel.topic.as_str() {
+                SCENE_TOPIC => SCENE_UPDATE,
+                SWARM_STATE_TOPIC => SWARM_STATE,
+                METRICS_TOPIC => METRICS,
+                META_TOPIC => META,
+                other => panic!("unexpected topic {other}"),
+            };
+            assert_eq!(schema.name, expected_schema);
+            assert_eq!(schema.encoding, "jsonschema");
+            assert_eq!(channel.message_encoding, "json");
+            assert_eq!(message.log_time, message.publish_time);
+            if let Some(&last) = last_time.get(&channel.topic) {
+                assert!(message.log_time > last, "log times increase on {}", channel.topic);
+            }
+            last_time.insert(channel.topic.clone(), message.log_time);
+            let k = counts.entry(channel.topic.clone()).or_default();
+
+            let value: Value = serde_json::from_slice(&message.data).expect("valid JSON");
+            let schema: Value = serde_json::from_slice(&schema.data).expect("a JSON schema");
+            assert_eq!(validate(&value, &schema, &channel.topic), Ok(()));
+            match channel.topic.as_str() {
+                SWARM_STATE_TOPIC => {
+                    let written = serde_json::to_vec(&SwarmState::new(&frames[*k], &meta.term_names));
+                    assert_eq!(message.data.as_ref(), written.expect("serialisable").as_slice());
+                    let state: StateBack = serde_json::from_slice(&message.data).expect("a SwarmState");
+                    assert_close(&state, &StateBack::of(&frames[*k]));
+                    assert_eq!(message.log_time, nanos(frames[*k].time).expect("finite time"));
+                }
+                META_TOPIC => {
+                    assert_eq!(message.log_time, 0);
+                    assert_eq!(value, serde_json::to_value(&meta).expect("serialisable"));
+                }
+                SCENE_TOPIC => assert_eq!(value["entities"][2]["id"], "agent/2"),
+                _ => {}
+            }
+            *k += 1;
+        }
+        let expected: BTreeMap<String, usize> = [
+            (SCENE_TOPIC, 50),
+            (SWARM_STATE_TOPIC, 50),
+            (METRICS_TOPIC, 50),
+            (META_TOPIC, 1),
+        ]
+        .into_iter()
+        .map(|(topic, n)| (topic.to_string(), n))
+        .collect();
+        assert_eq!(counts, expected);
+
+        let summary = mcap::Summary::read(&bytes)
+            .expect("readable")
+            .expect("a summary section");
+        assert_eq!(summary.stats.as_ref().map(|s| s.message_count), Some(151));
+        assert_eq!(summary.channels.len(), 4);
+        assert!(!summary.chunk_indexes.is_empty());
+        let mut indexed = 0;
+        for chunk in &summary.chunk_indexes {
+            assert_eq!(chunk.compression, "zstd");
+            let indexes = summary.read_message_indexes(&bytes, chunk).expect("message indexes");
+            indexed += indexes.values().map(Vec::len).sum::<usize>();
+        }
+        assert_eq!(indexed, 151);
+        let index = summary.metadata_indexes.first().expect("a metadata index");
+        let metadata = mcap::read::metadata(&bytes, index).expect("the metadata record");
+        assert_eq!(metadata.name, METADATA_NAME);
+        assert_eq!(metadata.metadata, meta.metadata());
+        std::fs::remove_file(&path).expect("remove");
+    }
+
+    #[test]
+    fn same_frames_give_byte_identical_files() {
+        let (a, b) = (temp_path("same-a"), temp_path("same-b"));
+        let (meta, frames) = (meta(3), frames(50, 3));
+        record(&a, &meta, &frames);
+        record(&b, &meta, &frames);
+        let (a_bytes, b_bytes) = (std::fs::read(&a).expect("a"), std::fs::read(&b).expect("b"));
+        assert!(a_bytes == b_bytes, "two recordings of the same frames differ");
+        std::fs::remove_file(&a).expect("remove a");
+        std::fs::remove_file(&b).expect("remove b");
+    }
+
+    #[test]
+    fn unwritable_path_gives_an_error_naming_it() {
+        let path = std::env::temp_dir()
+            .join("formation-no-such-directory")
+            .join("run.mcap");
+        let error = Recorder::create(&path, &meta(3)).expect_err("cannot create in a missing directory");
+        assert!(matches!(error, RecordError::Io { .. }), "{error:?}");
+        assert!(error.to_string().contains(&path.display().to_string()), "{error}");
+    }
+
+    #[test]
+    fn frames_that_do_not_fit_are_refused_and_the_file_stays_valid() {
+        let path = temp_path("refused");
+        let mut recorder = Recorder::create(&path, &meta(3)).expect("create");
+        let good = frames(2, 3);
+        recorder.write(&good[1]).expect("write");
+        let mut refused = vec![good[0].clone(), good[1].clone(), frames(3, 2)[2].clone()];
+        let mut bad = frames(3, 3)[2].clone();
+        bad.agents[1].terms.pop();
+        refused.push(bad);
+        let mut bad = frames(3, 3)[2].clone();
+        bad.metrics.min_pair = [0, 3];
+        refused.push(bad);
+        let mut bad = frames(3, 3)[2].clone();
+        bad.time = f64::NAN;
+        refused.push(bad);
+        for frame in &refused {
+            let error = recorder.write(frame).expect_err("refused");
+            assert!(matches!(error, RecordError::InvalidFrame { .. }), "{error:?}");
+            assert!(error.to_string().contains(&path.display().to_string()), "{error}");
+        }
+        recorder
+            .write(&frames(3, 3)[2])
+            .expect("a fitting frame is still accepted");
+        assert_eq!(recorder.finish().expect("finish").messages, 1 + 3 * 2);
+        let bytes = std::fs::read(&path).expect("read back");
+        assert_eq!(mcap::MessageStream::new(&bytes).expect("an MCAP file").count(), 7);
+        std::fs::remove_file(&path).expect("remove");
+    }
+
+    #[test]
+    fn invalid_meta_is_refused_before_creating_the_file() {
+        let path = temp_path("invalid-meta");
+        let bad = RecordMeta {
+            safety_distance: -1.0,
+            ..meta(3)
+        };
+        let error = Recorder::create(&path, &bad).expect_err("refused");
+        assert!(matches!(error, RecordError::InvalidMeta { .. }), "{error:?}");
+        assert!(!path.exists());
+    }
+
+    #[test]
+    fn non_finite_values_give_valid_json() {
+        let path = temp_path("non-finite");
+        let mut frame = frames(1, 3).remove(0);
+        frame.agents[0].position[1] = f64::NAN;
+        frame.agents[1].velocity = [f64::INFINITY; 3];
+        frame.agents[2].disturbance_estimate = Some([f64::NAN, 0.0, 0.0]);
+        frame.metrics.min_distance = f64::NAN;
+        frame.metrics.disturbance_error[2] = f64::NAN;
+        record(&path, &meta(3), &[frame]);
+        let bytes = std::fs::read(&path).expect("read back");
+        for message in mcap::MessageStream::new(&bytes).expect("an MCAP file") {
+            let message = message.expect("a valid message");
+            let value: Value = serde_json::from_slice(&message.data).expect("valid JSON");
+            let schema = message.channel.schema.as_ref().expect("a schema");
+            let schema: Value = serde_json::from_slice(&schema.data).expect("a JSON schema");
+            assert_eq!(validate(&value, &schema, &message.channel.topic), Ok(()));
+            if message.channel.topic == SWARM_STATE_TOPIC {
+                assert_eq!(value["positions"][0], serde_json::json!([5.0, null, 100.0]));
+            }
+        }
+        std::fs::remove_file(&path).expect("remove");
+    }
+
+    /// Leaves `formation_record_test.mcap` in the temp directory for the Python reader test
+    /// (`FORMATION_TEST_LOG`), and prints the size of a frame of 10 agents
+    /// (`cargo test -p formation-sim fixture -- --nocapture`).
+    #[test]
+    fn writes_the_python_reader_fixture() {
+        let path = std::env::temp_dir().join("formation_record_test.mcap");
+        let stats = record(&path, &meta(3), &frames(50, 3));
+        assert_eq!(stats.messages, 151);
+
+        let ten = temp_path("ten-agents");
+        let stats = record(&ten, &meta(10), &frames(1000, 10));
+        let bytes = std::fs::read(&ten).expect("read back");
+        let mut json: BTreeMap<String, usize> = BTreeMap::new();
+        for message in mcap::MessageStream::new(&bytes).expect("an MCAP file") {
+            let message = message.expect("a valid message");
+            *json.entry(message.channel.topic.clone()).or_default() += message.data.len();
+        }
+        println!(
+            "10 agents, 1000 frames: {} bytes in the file, {} a frame",
+            stats.bytes,
+            stats.bytes / 1000
+        );
+        for (topic, total) in &json {
+            println!(
+                "  {topic}: {} bytes of JSON a message",
+                total / if topic == META_TOPIC { 1 } else { 1000 }
+            );
+        }
+        assert!(
+            stats.bytes / 1000 < 4096,
+            "a 10-agent frame should stay a few kB in the file"
+        );
+        std::fs::remove_file(&ten).expect("remove");
+    }
+}

@@ -1,0 +1,219 @@
+"""Reads a recording of formation-sim with the Python `mcap` reader (the one users script with).
+
+The recording to check is named by the environment variable FORMATION_TEST_LOG; the test fails
+(it does not skip) when it is unset, so a CI that forgot to make one cannot pass on nothing.
+
+    FORMATION_TEST_LOG=run.mcap python -m pytest tests/log_reader
+"""
+
+import json
+import math
+import os
+
+import pytest
+from mcap.reader import make_reader
+
+EXPECTED_CHANNELS = {
+    "/scene": "foxglove.SceneUpdate",
+    "/swarm/state": "formation.SwarmState",
+    "/metrics": "formation.Metrics",
+    "/meta": "formation.Meta",
+}
+ROW_FIELDS = ["positions", "velocities", "attitudes", "commands", "disturbances"]
+FLAG_FIELDS = ["saturated", "non_finite_input", "barrier_breached"]
+
+
+def _refuse_constant(name):
+    raise ValueError(f"{name} is not JSON")
+
+
+def decode(data):
+    """Strict JSON: NaN and Infinity tokens, which Python would otherwise accept, fail."""
+    return json.loads(data, parse_constant=_refuse_constant)
+
+
+@pytest.fixture(scope="module")
+def log():
+    path = os.environ.get("FORMATION_TEST_LOG")
+    if not path:
+        pytest.fail(
+            "FORMATION_TEST_LOG is not set: point it at an MCAP file written by formation-sim "
+            "(cargo test -p formation-sim record leaves one at <temp dir>/formation_record_test.mcap)"
+        )
+    if not os.path.isfile(path):
+        pytest.fail(f"FORMATION_TEST_LOG={path} is not a file")
+    with open(path, "rb") as f:
+        reader = make_reader(f)
+        summary = reader.get_summary()
+        metadata = [(m.name, dict(m.metadata)) for m in reader.iter_metadata()]
+        messages = [
+            (channel.topic, schema, channel, message)
+            for schema, channel, message in reader.iter_messages(log_time_order=False)
+        ]
+    return {"summary": summary, "metadata": metadata, "messages": messages}
+
+
+def by_topic(log, topic):
+    return [(m, decode(m.data)) for t, _, _, m in log["messages"] if t == topic]
+
+
+def meta(log):
+    [(_, value)] = by_topic(log, "/meta")
+    return value
+
+
+def is_number(x):
+    return isinstance(x, (int, float)) and not isinstance(x, bool)
+
+
+def assert_rows(rows, n, what, finite=False, nullable_rows=False):
+    assert isinstance(rows, list) and len(rows) == n, f"{what}: expected {n} rows"
+    for i, row in enumerate(rows):
+        if nullable_rows and row is None:
+            continue
+        assert isinstance(row, list) and len(row) == 3, f"{what}[{i}] is not [x, y, z]"
+        for x in row:
+            if finite:
+                assert is_number(x) and math.isfinite(x), f"{what}[{i}] = {row} is not finite"
+            else:
+                assert x is None or is_number(x), f"{what}[{i}] = {row}"
+
+
+def foxglove_parse_problem(schema, at=""):
+    """What Foxglove's JSON Schema parser would refuse, mirroring its parseJsonSchema."""
+    if schema.get("type") != "object" or not isinstance(schema.get("properties"), dict):
+        return f"{at}: not an object with properties"
+    for name, field in schema["properties"].items():
+        path = f"{at}.{name}"
+        if isinstance(field.get("oneOf"), list):
+            if not all(is_number(a.get("const")) for a in field["oneOf"]):
+                return f"{path}: oneOf alternatives must be numbers"
+            continue
+        kind = field.get("type")
+        if kind in ("boolean", "number", "integer"):
+            continue
+        if kind == "string":
+            if field.get("contentEncoding") not in (None, "base64"):
+                return f"{path}: contentEncoding"
+        elif kind == "object":
+            problem = foxglove_parse_problem(field, path)
+            if problem:
+                return problem
+        elif kind == "array":
+            items = field.get("items", {})
+            item_kind = items.get("type")
+            if item_kind == "object":
+                problem = foxglove_parse_problem(items, path)
+                if problem:
+                    return problem
+            elif item_kind not in ("boolean", "number", "integer", "string"):
+                return f"{path}: array items of type {item_kind!r}"
+        else:
+            return f"{path}: type {kind!r}"
+    return None
+
+
+def test_four_channels_with_schema_names_and_encodings(log):
+    channels = log["summary"].channels.values()
+    schemas = log["summary"].schemas
+    found = {c.topic: (schemas[c.schema_id].name, schemas[c.schema_id].encoding, c.message_encoding) for c in channels}
+    assert found == {topic: (name, "jsonschema", "json") for topic, name in EXPECTED_CHANNELS.items()}
+
+
+def test_schemas_are_json_schemas_foxglove_can_parse(log):
+    for schema in log["summary"].schemas.values():
+        text = decode(schema.data)
+        assert text["title"] == schema.name
+        assert foxglove_parse_problem(text) is None, (schema.name, foxglove_parse_problem(text))
+
+
+def test_summary_statistics_and_message_indexes(log):
+    summary = log["summary"]
+    assert summary.statistics.message_count == len(log["messages"])
+    assert summary.chunk_indexes, "the file is chunked"
+    for chunk in summary.chunk_indexes:
+        assert chunk.message_index_offsets, "every chunk has message indexes"
+    counts = {}
+    for topic, _, _, _ in log["messages"]:
+        counts[topic] = counts.get(topic, 0) + 1
+    assert counts["/meta"] == 1
+    assert counts["/scene"] == counts["/swarm/state"] == counts["/metrics"] > 0
+
+
+def test_meta_message_and_metadata_record_agree(log):
+    m = meta(log)
+    assert m["agent_count"] > 0 and m["safety_distance"] >= 0
+    records = dict(log["metadata"])
+    assert "formation" in records
+    record = records["formation"]
+    assert int(record["agent_count"]) == m["agent_count"]
+    assert json.loads(record["term_names"]) == m["term_names"]
+    [(message, _)] = by_topic(log, "/meta")
+    assert message.log_time == 0
+
+
+def test_log_times_increase(log):
+    last = {}
+    for topic, _, _, message in log["messages"]:
+        assert message.publish_time == message.log_time
+        if topic in last:
+            assert message.log_time > last[topic], f"{topic}: log time went from {last[topic]} to {message.log_time}"
+        last[topic] = message.log_time
+    state_times = [m.log_time for m, _ in by_topic(log, "/swarm/state")]
+    assert state_times == [m.log_time for m, _ in by_topic(log, "/scene")]
+    assert state_times == [m.log_time for m, _ in by_topic(log, "/metrics")]
+
+
+def test_swarm_state_rows_have_shape_n_by_3(log):
+    m = meta(log)
+    n = m["agent_count"]
+    for message, state in by_topic(log, "/swarm/state"):
+        assert round(state["time"] * 1e9) == message.log_time
+        assert_rows(state["positions"], n, "positions", finite=True)
+        for field in ROW_FIELDS[1:]:
+            assert_rows(state[field], n, field)
+        assert_rows(state["disturbance_estimates"], n, "disturbance_estimates", nullable_rows=True)
+        assert list(state["terms"]) == m["term_names"]
+        for name, rows in state["terms"].items():
+            assert_rows(rows, n, f"terms.{name}")
+        for field in FLAG_FIELDS:
+            assert len(state[field]) == n and all(isinstance(b, bool) for b in state[field]), field
+
+
+def test_scene_has_one_entity_with_spheres_per_agent(log):
+    m = meta(log)
+    n, d = m["agent_count"], m["safety_distance"]
+    scenes = by_topic(log, "/scene")
+    assert scenes
+    for message, scene in scenes:
+        assert scene["deletions"] == []
+        entities = scene["entities"]
+        assert [e["id"] for e in entities] == [f"agent/{i}" for i in range(n)]
+        for e in entities:
+            assert e["frame_id"] == "world"
+            assert e["timestamp"]["sec"] * 10**9 + e["timestamp"]["nsec"] == message.log_time
+            # positions are finite (checked on /swarm/state), so every agent is drawn:
+            # a translucent safety sphere of diameter d (none when d is 0), then the body
+            spheres = e["spheres"]
+            assert len(spheres) == (2 if d > 0 else 1), f"{e['id']}: {len(spheres)} spheres"
+            for sphere in spheres:
+                assert set(sphere["pose"]["position"]) == {"x", "y", "z"}
+                assert set(sphere["pose"]["orientation"]) == {"x", "y", "z", "w"}
+                assert set(sphere["size"]) == {"x", "y", "z"}
+                assert set(sphere["color"]) == {"r", "g", "b", "a"}
+            if d > 0:
+                assert spheres[0]["size"] == {"x": d, "y": d, "z": d}
+                assert spheres[0]["color"]["a"] < 1
+            for key in ("arrows", "cubes", "cylinders", "lines", "triangles", "texts", "models", "metadata"):
+                assert isinstance(e[key], list), key
+
+
+def test_metrics_fields(log):
+    n = meta(log)["agent_count"]
+    for message, metrics in by_topic(log, "/metrics"):
+        assert round(metrics["time"] * 1e9) == message.log_time
+        assert len(metrics["min_pair"]) == 2 and all(0 <= i < n for i in metrics["min_pair"])
+        assert len(metrics["disturbance_error"]) in (0, n)
+        assert isinstance(metrics["link_count"], int)
+        for key in ("min_distance", "sync_error", "formation_error"):
+            assert key not in metrics or (is_number(metrics[key]) and math.isfinite(metrics[key])), key
