@@ -13,6 +13,7 @@ pub mod integrate;
 pub mod metrics;
 pub mod network;
 pub mod plant;
+pub mod record;
 pub mod rng;
 pub mod scenario;
 pub mod simulation;
