@@ -85,7 +85,8 @@ fn run_cli(cli: Cli) -> Result<ExitCode> {
 
 /// Loads `file`, applies the command-line overrides, validates.
 fn load(file: &Path, seed: Option<u64>, duration: Option<f64>) -> Result<Scenario> {
-    let text = std::fs::read_to_string(file).with_context(|| format!("{}: cannot read the scenario", file.display()))?;
+    let text =
+        std::fs::read_to_string(file).with_context(|| format!("{}: cannot read the scenario", file.display()))?;
     let name = file.display().to_string();
     let mut s = Scenario::parse(&text, &name)?;
     if let Some(seed) = seed {
@@ -97,7 +98,14 @@ fn load(file: &Path, seed: Option<u64>, duration: Option<f64>) -> Result<Scenari
     Ok(s.validated(&text, &name)?)
 }
 
-fn run(file: &Path, out: Option<PathBuf>, seed: Option<u64>, duration: Option<f64>, strict: bool, no_log: bool) -> Result<ExitCode> {
+fn run(
+    file: &Path,
+    out: Option<PathBuf>,
+    seed: Option<u64>,
+    duration: Option<f64>,
+    strict: bool,
+    no_log: bool,
+) -> Result<ExitCode> {
     let scenario = load(file, seed, duration)?;
     let out = out.unwrap_or_else(|| PathBuf::from("out").join(&scenario.name));
     std::fs::create_dir_all(&out).with_context(|| format!("{}: cannot create the output folder", out.display()))?;
@@ -142,13 +150,25 @@ fn run(file: &Path, out: Option<PathBuf>, seed: Option<u64>, duration: Option<f6
 
 fn write_summary(out: &Path, summary: &Summary) -> Result<()> {
     let path = out.join("summary.json");
-    std::fs::write(&path, summary.to_json() + "\n").with_context(|| format!("{}: cannot write the summary", path.display()))
+    std::fs::write(&path, summary.to_json() + "\n")
+        .with_context(|| format!("{}: cannot write the summary", path.display()))
 }
 
 fn print_report(s: &Summary, out: &Path, log: Option<&Path>, wall: Duration) {
-    println!("{} ({} agents, {}, {}): {:.1} s simulated in {:.2} s", s.scenario, s.agents, s.controller, s.plant, s.simulated_time, wall.as_secs_f64());
+    println!(
+        "{} ({} agents, {}, {}): {:.1} s simulated in {:.2} s",
+        s.scenario,
+        s.agents,
+        s.controller,
+        s.plant,
+        s.simulated_time,
+        wall.as_secs_f64()
+    );
     if let Some(m) = &s.metrics.min_pairwise_distance {
-        println!("  closest approach {:.3} m (agents {} and {}, t = {:.2} s)", m.distance, m.pair[0], m.pair[1], m.time);
+        println!(
+            "  closest approach {:.3} m (agents {} and {}, t = {:.2} s)",
+            m.distance, m.pair[0], m.pair[1], m.time
+        );
     }
     println!("  sync error mu: {:.4e} -> {:.4e} m^2/s^2", s.metrics.sync_error_initial, s.metrics.sync_error_final);
     if !s.claims.is_empty() {

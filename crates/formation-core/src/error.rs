@@ -54,9 +54,9 @@ impl ParamError {
     /// Name of the offending parameter (`"l"` for the ESO gains).
     pub fn parameter(&self) -> &'static str {
         match self {
-            ParamError::NotPositive { name }
-            | ParamError::NotFinite { name }
-            | ParamError::OutOfRange { name, .. } => name,
+            ParamError::NotPositive { name } | ParamError::NotFinite { name } | ParamError::OutOfRange { name, .. } => {
+                name
+            }
             ParamError::EsoNotHurwitz { .. } => "l",
         }
     }

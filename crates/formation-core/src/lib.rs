@@ -49,6 +49,6 @@ pub use error::ParamError;
 pub use flags::TickFlags;
 pub use math::{Mat3, Vec3};
 pub use message::{Message, Received, SHARED_LEN};
-pub use observation::{ObstacleReading, Observation, SensedNeighbour, TargetReading};
+pub use observation::{Observation, ObstacleReading, SensedNeighbour, TargetReading};
 pub use real::Real;
 pub use state::OwnState;

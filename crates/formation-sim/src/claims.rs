@@ -74,12 +74,14 @@ pub struct ClaimResult {
 
 impl ClaimConfig {
     /// Checks the claim's shape; paths are relative to this claim.
-    pub fn validate(&self, s: &Scenario) -> Result<(), ConfigError> {
+    pub fn validate(&self, _s: &Scenario) -> Result<(), ConfigError> {
         if self.id.trim().is_empty() {
             return Err(ConfigError::new("id", "must not be empty"));
         }
         match (self.above, self.below) {
-            (Some(_), Some(_)) | (None, None) => return Err(ConfigError::new("metric", "give exactly one of `above` or `below`")),
+            (Some(_), Some(_)) | (None, None) => {
+                return Err(ConfigError::new("metric", "give exactly one of `above` or `below`"));
+            }
             (Some(b), None) | (None, Some(b)) if !b.is_finite() => {
                 return Err(ConfigError::new(if self.above.is_some() { "above" } else { "below" }, "must be finite"));
             }
@@ -87,15 +89,16 @@ impl ClaimConfig {
         }
         match (self.metric.needs_after(), self.after) {
             (true, None) => Err(ConfigError::new("after", "this metric needs `after`, the start of its window [s]")),
-            (true, Some(a)) if !(a >= 0.0 && a < s.simulation.duration) => {
-                Err(ConfigError::new("after", format!("must lie in [0, duration = {}) s", s.simulation.duration)))
+            (true, Some(a)) if !(a.is_finite() && a >= 0.0) => {
+                Err(ConfigError::new("after", "must be finite and not negative"))
             }
             (false, Some(_)) => Err(ConfigError::new("after", "this metric takes no window")),
             _ => Ok(()),
         }
     }
 
-    /// The claim checked against a finished run.
+    /// The claim checked against a finished run (a window that starts after the run's end
+    /// measures nothing: the claim is reported as not holding, with a null value).
     pub fn check(&self, metrics: &RunMetrics) -> ClaimResult {
         let measured = measure(self.metric, self.after.unwrap_or(0.0), metrics);
         let (comparison, bound, pass) = match (self.above, self.below) {
@@ -103,7 +106,15 @@ impl ClaimConfig {
             (None, Some(b)) => ("below", b, measured < b),
             (None, None) => ("below", f64::NAN, false),
         };
-        ClaimResult { id: self.id.clone(), statement: self.statement.clone(), metric: self.metric, measured, comparison, bound, pass }
+        ClaimResult {
+            id: self.id.clone(),
+            statement: self.statement.clone(),
+            metric: self.metric,
+            measured,
+            comparison,
+            bound,
+            pass,
+        }
     }
 }
 

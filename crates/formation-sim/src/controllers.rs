@@ -2,10 +2,10 @@
 //! from the scenario, behind one object-safe interface over `formation_core::Controller`.
 
 use formation_core::control::{CollisionFreeFormation, CollisionFreeFormationParams};
+use formation_core::model::OnboardModel;
 use formation_core::observer::Eso;
 use formation_core::potential::BarrierPotential;
 use formation_core::saturation::AntiWindup;
-use formation_core::model::OnboardModel;
 use formation_core::{Actuation, Controller, Observation, OwnState, ParamError, SHARED_LEN, TickFlags, Vec3};
 
 use crate::ConfigError;
@@ -65,7 +65,9 @@ pub fn build_controller(s: &Scenario, i: usize) -> Result<Box<dyn AgentControlle
     match &s.controller {
         ControllerConfig::CollisionFreeFormation(c) => {
             let model = match (c.onboard_model, &s.plant) {
-                (OnboardModelChoice::Plant, PlantConfig::FixedWingPointMass(p)) => OnboardModel::FixedWing(p.airframe(agent.mass)),
+                (OnboardModelChoice::Plant, PlantConfig::FixedWingPointMass(p)) => {
+                    OnboardModel::FixedWing(p.airframe(agent.mass))
+                }
                 _ => OnboardModel::DoubleIntegrator { mass: agent.mass },
             };
             let params = CollisionFreeFormationParams {

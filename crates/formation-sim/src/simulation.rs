@@ -188,7 +188,11 @@ impl Simulation {
             .advance(&self.plant, t, &mut self.x, &self.inputs, &self.world, self.dt)
             .map_err(|e| SimError::Integration { time: e.time, reason: e.reason })?;
         self.step += 1;
-        self.plant.check(&self.x).map_err(|f| SimError::Diverged { time: self.time(), agent: f.agent, reason: f.reason })?;
+        self.plant.check(&self.x).map_err(|f| SimError::Diverged {
+            time: self.time(),
+            agent: f.agent,
+            reason: f.reason,
+        })?;
         Ok(())
     }
 
@@ -206,7 +210,14 @@ impl Simulation {
         if let Some(r) = self.recorder.take() {
             r.finish()?;
         }
-        Ok(Summary::new(&self.scenario, &self.source, &self.metrics, self.network.stats(), self.integrator.stats(), self.time()))
+        Ok(Summary::new(
+            &self.scenario,
+            &self.source,
+            &self.metrics,
+            self.network.stats(),
+            self.integrator.stats(),
+            self.time(),
+        ))
     }
 
     /// The neighbours drone `i`'s own sensors see (current relative states within range).
@@ -220,7 +231,11 @@ impl Simulation {
             }
             let rel = p_i - p_j;
             if rel.norm_squared() <= range2 {
-                self.sensed.push(SensedNeighbour { id: j as u16, relative_position: rel, relative_velocity: v_i - v_j });
+                self.sensed.push(SensedNeighbour {
+                    id: j as u16,
+                    relative_position: rel,
+                    relative_velocity: v_i - v_j,
+                });
             }
         }
     }
@@ -238,6 +253,7 @@ impl Simulation {
                 non_finite_input: tick.flags.non_finite_input,
                 barrier_breached: tick.flags.barrier_breached,
                 disturbance_error: self.estimates[i].map(|d_hat| (self.truths[i] - d_hat).norm()),
+                disturbance: self.truths[i].norm(),
             });
         }
         self.last_closest = self.metrics.sample(t, &self.samples, &self.positions, &self.velocities);
@@ -254,7 +270,11 @@ impl Simulation {
                 safety_distance: self.scenario.controller.safety_distance().unwrap_or(0.0),
                 controller: self.scenario.controller.name().to_string(),
                 plant: self.plant.name().to_string(),
-                term_names: self.ticks.first().map(|t| t.names.iter().map(|s| s.to_string()).collect()).unwrap_or_default(),
+                term_names: self
+                    .ticks
+                    .first()
+                    .map(|t| t.names.iter().map(|s| s.to_string()).collect())
+                    .unwrap_or_default(),
             };
             self.recorder = Some(Recorder::create(path, &meta)?);
         }

@@ -132,10 +132,11 @@ impl<T: Real> CollisionFreeFormation<T> {
             eso: Eso::new(params.eso, mass)?,
             anti_windup: AntiWindup::new(params.anti_windup)?,
             barrier: BarrierPotential::new(params.barrier)?,
-            last_lift: mass * match params.model {
-                OnboardModel::FixedWing(p) => p.gravity,
-                OnboardModel::DoubleIntegrator { .. } => T::zero(),
-            },
+            last_lift: mass
+                * match params.model {
+                    OnboardModel::FixedWing(p) => p.gravity,
+                    OnboardModel::DoubleIntegrator { .. } => T::zero(),
+                },
             last: None,
         })
     }
@@ -246,7 +247,8 @@ impl<T: Real> Controller<T> for CollisionFreeFormation<T> {
         let mass = self.params.model.mass();
         self.last_lift = (applied.y * applied.y + applied.z * applied.z).sqrt();
         // the ESO's model acceleration uses the drag of the lift just commanded
-        let known_force = self.params.model.terms(&own.velocity, self.last_lift).map_or(model.known_force, |m| m.known_force);
+        let known_force =
+            self.params.model.terms(&own.velocity, self.last_lift).map_or(model.known_force, |m| m.known_force);
         let model_acceleration = (known_force + rotation * applied) / mass;
         flags.non_finite_input |= !self.eso.update(&own.position, &model_acceleration, dt);
 
@@ -333,7 +335,8 @@ mod tests {
         let mut c = controller(OnboardModel::FixedWing(FixedWingParams::<f32>::default()));
         let own = level_flight::<f32>(60.0);
         let rx = [Received { weight: 5.0, message: Message::new(1, 0.0, Vec3::zeros(), Vec3::new(20.0, 30.0, 5.0)) }];
-        let sensed = [SensedNeighbour { id: 1, relative_position: Vec3::new(10.2, 0.0, 0.0), relative_velocity: Vec3::zeros() }];
+        let sensed =
+            [SensedNeighbour { id: 1, relative_position: Vec3::new(10.2, 0.0, 0.0), relative_velocity: Vec3::zeros() }];
         for k in 0..200 {
             let obs = Observation { received: &rx, sensed: &sensed, ..Observation::alone(k as f32 * 0.01, own) };
             let cmd = c.tick(&obs, 0.01);
@@ -346,7 +349,8 @@ mod tests {
     #[test]
     fn repulsion_pushes_apart_along_p_ij() {
         let mut c = controller(OnboardModel::DoubleIntegrator { mass: 200.0_f64 });
-        let sensed = [SensedNeighbour { id: 1, relative_position: Vec3::new(0.0, 10.5, 0.0), relative_velocity: Vec3::zeros() }];
+        let sensed =
+            [SensedNeighbour { id: 1, relative_position: Vec3::new(0.0, 10.5, 0.0), relative_velocity: Vec3::zeros() }];
         let cmd = c.tick(&Observation { sensed: &sensed, ..Observation::alone(0.0, level_flight(10.0)) }, 0.01);
         assert!(cmd.repulsion.y > 0.0 && cmd.repulsion.x.abs() < 1e-12);
         assert!(matches!(cmd.actuation, Actuation::Force(_)));
@@ -361,9 +365,19 @@ mod tests {
         let cmd = c.tick(&Observation::alone(0.01, bad_state), 0.01);
         assert!(cmd.flags.non_finite_input);
         assert_eq!(cmd.applied, good.applied);
-        let rx = [Received { weight: 1.0, message: Message::new(1, 0.0, Vec3::zeros(), Vec3::new(f64::INFINITY, 0.0, 0.0)) }];
-        let sensed = [SensedNeighbour { id: 2, relative_position: Vec3::new(f64::NAN, 0.0, 0.0), relative_velocity: Vec3::zeros() }];
-        let cmd = c.tick(&Observation { received: &rx, sensed: &sensed, ..Observation::alone(0.02, level_flight(60.0)) }, 0.01);
+        let rx = [Received {
+            weight: 1.0,
+            message: Message::new(1, 0.0, Vec3::zeros(), Vec3::new(f64::INFINITY, 0.0, 0.0)),
+        }];
+        let sensed = [SensedNeighbour {
+            id: 2,
+            relative_position: Vec3::new(f64::NAN, 0.0, 0.0),
+            relative_velocity: Vec3::zeros(),
+        }];
+        let cmd = c.tick(
+            &Observation { received: &rx, sensed: &sensed, ..Observation::alone(0.02, level_flight(60.0)) },
+            0.01,
+        );
         assert!(cmd.flags.non_finite_input);
         assert!(cmd.applied.iter().all(|x| x.is_finite()));
         let first = controller(OnboardModel::FixedWing(FixedWingParams::<f64>::default())).fallback();

@@ -138,8 +138,7 @@ impl<T: Real> Eso<T> {
     /// modelled acceleration `f = (alpha + m eps + R F)/m` [m/s^2], both held over `dt`.
     /// Returns false (and keeps the estimates) when an input is not finite or `dt <= 0`.
     pub fn update(&mut self, measured_position: &Vec3<T>, model_acceleration: &Vec3<T>, dt: T) -> bool {
-        if !(is_finite3(measured_position) && is_finite3(model_acceleration) && dt.is_finite() && dt > T::zero())
-        {
+        if !(is_finite3(measured_position) && is_finite3(model_acceleration) && dt.is_finite() && dt > T::zero()) {
             return false;
         }
         if dt != self.dt {

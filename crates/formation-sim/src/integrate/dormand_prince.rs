@@ -18,15 +18,8 @@ const A: [[f64; 6]; 7] = [
     [35.0 / 384.0, 0.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0],
 ];
 /// 5th minus 4th-order weights: the local error estimate.
-const E: [f64; 7] = [
-    71.0 / 57600.0,
-    0.0,
-    -71.0 / 16695.0,
-    71.0 / 1920.0,
-    -17253.0 / 339200.0,
-    22.0 / 525.0,
-    -1.0 / 40.0,
-];
+const E: [f64; 7] =
+    [71.0 / 57600.0, 0.0, -71.0 / 16695.0, 71.0 / 1920.0, -17253.0 / 339200.0, 22.0 / 525.0, -1.0 / 40.0];
 
 /// The adaptive integrator with its tolerances and stage buffers.
 #[derive(Clone, Debug)]
@@ -121,13 +114,19 @@ impl DormandPrince {
                 if self.h < self.min_step {
                     return Err(IntegrationError {
                         time: t,
-                        reason: format!("adaptive step fell below {:e} s: the dynamics are too stiff here", self.min_step),
+                        reason: format!(
+                            "adaptive step fell below {:e} s: the dynamics are too stiff here",
+                            self.min_step
+                        ),
                     });
                 }
             }
             steps += 1;
             if steps > self.max_steps_per_call {
-                return Err(IntegrationError { time: t, reason: "more than a million adaptive steps in one control period".into() });
+                return Err(IntegrationError {
+                    time: t,
+                    reason: "more than a million adaptive steps in one control period".into(),
+                });
             }
         }
         Ok(())
@@ -142,7 +141,12 @@ mod tests {
 
     #[test]
     fn matches_the_exact_solution_of_a_constant_force() {
-        let plant = Swarm::new(vec![DoubleIntegrator { mass: 1.0, position: Vec3::zeros(), velocity: Vec3::zeros(), max_speed: 1e6 }]);
+        let plant = Swarm::new(vec![DoubleIntegrator {
+            mass: 1.0,
+            position: Vec3::zeros(),
+            velocity: Vec3::zeros(),
+            max_speed: 1e6,
+        }]);
         let mut x = plant.initial_state();
         let mut dp = DormandPrince::new(6, 1e-9, 1e-12);
         dp.advance(&plant, 0.0, &mut x, &[Actuation::Force(Vec3::new(2.0, 0.0, 0.0))], &CalmAir, 3.0).unwrap();

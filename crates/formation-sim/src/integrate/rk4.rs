@@ -27,7 +27,15 @@ impl Rk4 {
     }
 
     /// Advances `x` from `t` by `dt`.
-    pub fn advance<P: Plant, E: Environment>(&mut self, plant: &P, t: f64, x: &mut [f64], inputs: &[Actuation<f64>], env: &E, dt: f64) {
+    pub fn advance<P: Plant, E: Environment>(
+        &mut self,
+        plant: &P,
+        t: f64,
+        x: &mut [f64],
+        inputs: &[Actuation<f64>],
+        env: &E,
+        dt: f64,
+    ) {
         let h = dt / self.substeps as f64;
         let [k1, k2, k3, k4] = &mut self.k;
         for s in 0..self.substeps {
@@ -64,7 +72,12 @@ mod tests {
 
     #[test]
     fn constant_force_is_integrated_exactly() {
-        let plant = Swarm::new(vec![DoubleIntegrator { mass: 2.0, position: Vec3::zeros(), velocity: Vec3::x(), max_speed: 1e3 }]);
+        let plant = Swarm::new(vec![DoubleIntegrator {
+            mass: 2.0,
+            position: Vec3::zeros(),
+            velocity: Vec3::x(),
+            max_speed: 1e3,
+        }]);
         let mut x = plant.initial_state();
         let mut rk = Rk4::new(6, 3);
         let u = [Actuation::Force(Vec3::new(0.0, 4.0, 0.0))];

@@ -37,6 +37,7 @@ pub struct RunMetrics {
     non_finite: Vec<u64>,
     breached: Vec<u64>,
     disturbance_sq_sum: Vec<f64>,
+    truth_sq_sum: Vec<f64>,
     disturbance_final: Vec<f64>,
     final_max_velocity_error: f64,
     dt: f64,
@@ -59,6 +60,8 @@ pub struct AgentSample {
     pub barrier_breached: bool,
     /// `|d_i - d_hat_i|` [N] where the controller estimates `d_i`
     pub disturbance_error: Option<f64>,
+    /// `|d_i|`, the true unknown force [N]
+    pub disturbance: f64,
 }
 
 impl RunMetrics {
@@ -78,6 +81,7 @@ impl RunMetrics {
             non_finite: vec![0; n],
             breached: vec![0; n],
             disturbance_sq_sum: vec![0.0; n],
+            truth_sq_sum: vec![0.0; n],
             disturbance_final: vec![f64::NAN; n],
             final_max_velocity_error: 0.0,
             dt,
@@ -85,7 +89,13 @@ impl RunMetrics {
     }
 
     /// Adds the sample at `time`; returns the closest pair then.
-    pub fn sample(&mut self, time: f64, agents: &[AgentSample], positions: &[Vec3<f64>], velocities: &[Vec3<f64>]) -> Option<ClosestPair> {
+    pub fn sample(
+        &mut self,
+        time: f64,
+        agents: &[AgentSample],
+        positions: &[Vec3<f64>],
+        velocities: &[Vec3<f64>],
+    ) -> Option<ClosestPair> {
         self.samples += 1;
         let table = if self.pair_min.is_empty() { None } else { Some(&mut self.pair_buffer) };
         let closest = closest_pair(positions, table);
@@ -106,6 +116,7 @@ impl RunMetrics {
             self.saturated[i] += a.saturated as u64;
             self.non_finite[i] += a.non_finite_input as u64;
             self.breached[i] += a.barrier_breached as u64;
+            self.truth_sq_sum[i] += a.disturbance * a.disturbance;
             if let Some(e) = a.disturbance_error {
                 self.disturbance_sq_sum[i] += e * e;
                 self.disturbance_final[i] = e;
@@ -153,6 +164,7 @@ impl RunMetrics {
             sync_error_final: last.map_or(0.0, |p| p.sync_error),
             sync_error_max: self.series.iter().map(|p| p.sync_error).fold(0.0, f64::max),
             max_velocity_error_final: self.final_max_velocity_error,
+            disturbance_rms: self.truth_sq_sum.iter().map(|s| (s / samples).sqrt()).collect(),
             disturbance_error_rms: self.disturbance_sq_sum.iter().map(|s| (s / samples).sqrt()).collect(),
             disturbance_error_final: self.disturbance_final.clone(),
             control_effort_mean: self.effort_sum.iter().map(|s| s / samples).collect(),
@@ -203,6 +215,8 @@ pub struct RunMetricsSummary {
     pub sync_error_max: f64,
     /// `max_{i<j} e_ij(T)` at the end [m/s]
     pub max_velocity_error_final: f64,
+    /// RMS of the true unknown force `|d_i|` over the run, per agent [N]
+    pub disturbance_rms: Vec<f64>,
     /// RMS of `|d_i - d_hat_i|` over the run, per agent [N]
     pub disturbance_error_rms: Vec<f64>,
     /// `|d_i - d_hat_i|` at the end, per agent [N]

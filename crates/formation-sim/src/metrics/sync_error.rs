@@ -33,7 +33,8 @@ mod tests {
 
     #[test]
     fn mu_equals_the_pairwise_definition() {
-        let v: Vec<Vec3<f64>> = (0..10).map(|i| Vec3::new(60.0 + i as f64, (i * i) as f64 * 0.1, -(i as f64))).collect();
+        let v: Vec<Vec3<f64>> =
+            (0..10).map(|i| Vec3::new(60.0 + i as f64, (i * i) as f64 * 0.1, -(i as f64))).collect();
         let mut direct = 0.0;
         for i in 0..10 {
             for j in i + 1..10 {

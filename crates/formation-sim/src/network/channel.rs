@@ -92,18 +92,13 @@ impl Network {
         if initial.len() != n_agents {
             return Err(ConfigError::new(
                 "",
-                format!(
-                    "{} initial messages for {n_agents} agents: give one per agent",
-                    initial.len()
-                ),
+                format!("{} initial messages for {n_agents} agents: give one per agent", initial.len()),
             ));
         }
         if n_agents > usize::from(u16::MAX) + 1 {
             return Err(ConfigError::new(
                 "",
-                format!(
-                    "{n_agents} agents: a message names its sender in 16 bits, at most 65536 agents"
-                ),
+                format!("{n_agents} agents: a message names its sender in 16 bits, at most 65536 agents"),
             ));
         }
         let slots = (config.history / config.message_period).ceil() + HISTORY_MARGIN;
@@ -117,11 +112,7 @@ impl Network {
             ));
         }
         let capacity = (slots as usize).div_ceil(64) * 64;
-        let senders = initial
-            .iter()
-            .enumerate()
-            .map(|(j, m)| SenderHistory::new(j as u16, capacity, m))
-            .collect();
+        let senders = initial.iter().enumerate().map(|(j, m)| SenderHistory::new(j as u16, capacity, m)).collect();
         let mut in_offsets = vec![0usize; n_agents + 1];
         for (e, _) in &links {
             in_offsets[e.to + 1] += 1;
@@ -185,11 +176,7 @@ impl Network {
         let mut max_age: f64 = 0.0;
         for link in &self.links[self.in_range(receiver)] {
             let delay = link.delay.at(t);
-            let delay = if delay.is_finite() && delay > 0.0 {
-                delay
-            } else {
-                0.0
-            };
+            let delay = if delay.is_finite() && delay > 0.0 { delay } else { 0.0 };
             let message = match self.senders[link.from].read(t - delay, link) {
                 Read::Sample(m) => {
                     max_age = max_age.max(t - m.stamp);
@@ -197,10 +184,7 @@ impl Network {
                 }
                 Read::Initial(m) => m,
             };
-            out.push(Received {
-                weight: link.weight,
-                message,
-            });
+            out.push(Received { weight: link.weight, message });
         }
         if max_age > 0.0 && max_age.is_finite() {
             let bits = max_age.to_bits();
@@ -229,11 +213,7 @@ impl Network {
 
     /// Every link with its current delay and delivery counts, sorted by receiver then sender.
     pub fn links(&self) -> impl Iterator<Item = LinkInfo> + '_ {
-        let t = if self.last_broadcast.is_finite() {
-            self.last_broadcast
-        } else {
-            0.0
-        };
+        let t = if self.last_broadcast.is_finite() { self.last_broadcast } else { 0.0 };
         self.links.iter().map(move |l| LinkInfo {
             from: l.from,
             to: l.to,
@@ -253,10 +233,7 @@ impl Network {
 
     /// Totals over the run so far.
     pub fn stats(&self) -> NetworkStats {
-        let (delivered, lost) = self
-            .links
-            .iter()
-            .fold((0, 0), |(d, l), link| (d + link.delivered, l + link.lost));
+        let (delivered, lost) = self.links.iter().fold((0, 0), |(d, l), link| (d + link.delivered, l + link.lost));
         NetworkStats {
             broadcasts: self.broadcasts,
             sent: delivered + lost,
@@ -276,12 +253,7 @@ mod tests {
     /// Agent `j`'s broadcast at `t`: velocity a linear ramp `(1 + j) t + 1` in every component.
     fn ramp(j: usize, t: f64) -> Message<f64> {
         let v = (1.0 + j as f64) * t + 1.0;
-        let mut m = Message::new(
-            j as u16,
-            t,
-            Vec3::new(v, -v, 2.0 * v),
-            Vec3::new(v, 2.0 * v, 3.0 * v),
-        );
+        let mut m = Message::new(j as u16, t, Vec3::new(v, -v, 2.0 * v), Vec3::new(v, 2.0 * v, 3.0 * v));
         m.shared = [v; SHARED_LEN];
         m
     }
@@ -302,16 +274,7 @@ mod tests {
     }
 
     fn pair(delay: DelayProfile) -> NetworkConfig {
-        config(
-            TopologyConfig::Directed {
-                edges: vec![Edge {
-                    from: 0,
-                    to: 1,
-                    weight: 2.0,
-                }],
-            },
-            delay,
-        )
+        config(TopologyConfig::Directed { edges: vec![Edge { from: 0, to: 1, weight: 2.0 }] }, delay)
     }
 
     /// Runs `net` with ramp broadcasts at every `dt` up to `t_end` (inclusive, by step count).
@@ -329,13 +292,7 @@ mod tests {
 
     #[test]
     fn ramp_is_read_back_exactly_at_t_minus_constant_delay() {
-        let mut net = Network::new(
-            &pair(DelayProfile::Constant { value: 0.155 }),
-            2,
-            1,
-            &initial(2),
-        )
-        .expect("valid");
+        let mut net = Network::new(&pair(DelayProfile::Constant { value: 0.155 }), 2, 1, &initial(2)).expect("valid");
         run(&mut net, 2, 0.01, 100);
         let mut out = Vec::new();
         net.receive(1.0, 1, &mut out);
@@ -346,9 +303,7 @@ mod tests {
         assert_eq!(r.weight, 2.0);
         assert_eq!(r.message.sender, 0);
         assert!(close(r.message.stamp, tau, 1e-12));
-        assert!(
-            close(r.message.velocity.x, v, 1e-12) && close(r.message.velocity.z, 3.0 * v, 1e-12)
-        );
+        assert!(close(r.message.velocity.x, v, 1e-12) && close(r.message.velocity.z, 3.0 * v, 1e-12));
         assert!(close(r.message.position.y, -v, 1e-12));
         assert!(r.message.shared.iter().all(|&x| close(x, v, 1e-12)));
         // agent 0 hears nobody
@@ -358,13 +313,7 @@ mod tests {
 
     #[test]
     fn decaying_delay_tends_to_the_undelayed_value() {
-        let mut net = Network::new(
-            &pair(DelayProfile::Decaying { a: 2.0, b: 1.0 }),
-            2,
-            1,
-            &initial(2),
-        )
-        .expect("valid");
+        let mut net = Network::new(&pair(DelayProfile::Decaying { a: 2.0, b: 1.0 }), 2, 1, &initial(2)).expect("valid");
         run(&mut net, 2, 0.01, 2000);
         let mut out = Vec::new();
         let mut errors = Vec::new();
@@ -384,16 +333,9 @@ mod tests {
         let net = Network::new(&pair(DelayProfile::None), 2, 1, &init).expect("valid");
         let mut out = Vec::new();
         net.receive(0.0, 1, &mut out);
-        assert_eq!(
-            out[0].message,
-            Message {
-                stamp: f64::NEG_INFINITY,
-                ..init[0]
-            }
-        );
+        assert_eq!(out[0].message, Message { stamp: f64::NEG_INFINITY, ..init[0] });
 
-        let mut net =
-            Network::new(&pair(DelayProfile::Constant { value: 2.0 }), 2, 1, &init).expect("valid");
+        let mut net = Network::new(&pair(DelayProfile::Constant { value: 2.0 }), 2, 1, &init).expect("valid");
         run(&mut net, 2, 0.01, 150);
         net.receive(1.5, 1, &mut out);
         assert_eq!(out[0].message.velocity, init[0].velocity);
@@ -419,12 +361,7 @@ mod tests {
         // every link loses about half, independently
         for l in net.links() {
             let f = l.lost as f64 / 1000.0;
-            assert!(
-                (f - 0.5).abs() < 0.07,
-                "link {} -> {} lost {f}",
-                l.from,
-                l.to
-            );
+            assert!((f - 0.5).abs() < 0.07, "link {} -> {} lost {f}", l.from, l.to);
         }
     }
 
@@ -465,13 +402,7 @@ mod tests {
     #[test]
     fn zero_loss_delivers_everything() {
         let mut net = Network::new(
-            &config(
-                TopologyConfig::Ring {
-                    weight: 1.0,
-                    bidirectional: true,
-                },
-                DelayProfile::None,
-            ),
+            &config(TopologyConfig::Ring { weight: 1.0, bidirectional: true }, DelayProfile::None),
             4,
             5,
             &initial(4),
@@ -503,14 +434,8 @@ mod tests {
 
     #[test]
     fn same_seed_gives_identical_received_values() {
-        let mut c = config(
-            TopologyConfig::Complete { weight: 1.0 },
-            DelayProfile::Random {
-                min: 0.0,
-                max: 0.5,
-                hold: 0.3,
-            },
-        );
+        let mut c =
+            config(TopologyConfig::Complete { weight: 1.0 }, DelayProfile::Random { min: 0.0, max: 0.5, hold: 0.3 });
         c.loss_probability = 0.3;
         let read_all = |seed: u64| {
             let mut net = Network::new(&c, 4, seed, &initial(4)).expect("valid");
@@ -535,10 +460,7 @@ mod tests {
     #[test]
     fn receive_does_not_reallocate_once_out_has_capacity() {
         let mut net = Network::new(
-            &config(
-                TopologyConfig::Complete { weight: 1.0 },
-                DelayProfile::Constant { value: 0.03 },
-            ),
+            &config(TopologyConfig::Complete { weight: 1.0 }, DelayProfile::Constant { value: 0.03 }),
             6,
             1,
             &initial(6),
@@ -580,26 +502,13 @@ mod tests {
     #[test]
     fn lookups_by_link() {
         let mut c = config(
-            TopologyConfig::Adjacency {
-                matrix: vec![
-                    vec![0.0, 0.0, 1.5],
-                    vec![3.0, 0.0, 0.0],
-                    vec![0.0, 1.0, 0.0],
-                ],
-            },
+            TopologyConfig::Adjacency { matrix: vec![vec![0.0, 0.0, 1.5], vec![3.0, 0.0, 0.0], vec![0.0, 1.0, 0.0]] },
             DelayProfile::Constant { value: 1.0 },
         );
-        c.link_delays = vec![LinkDelay {
-            from: 2,
-            to: 0,
-            delay: DelayProfile::Decaying { a: 0.2, b: 0.4 },
-        }];
+        c.link_delays = vec![LinkDelay { from: 2, to: 0, delay: DelayProfile::Decaying { a: 0.2, b: 0.4 } }];
         let net = Network::new(&c, 3, 1, &initial(3)).expect("valid");
         assert_eq!(net.link_count(), 3);
-        assert_eq!(
-            (net.in_degree(0), net.in_degree(1), net.in_degree(7)),
-            (1, 1, 0)
-        );
+        assert_eq!((net.in_degree(0), net.in_degree(1), net.in_degree(7)), (1, 1, 0));
         assert_eq!(net.delay(0, 1, 5.0), Some(1.0));
         assert_eq!(net.delay(2, 0, 0.0), Some(0.2));
         assert_eq!(net.delay(1, 0, 0.0), None);
@@ -613,16 +522,10 @@ mod tests {
     #[test]
     fn new_refuses_bad_config_and_initial_messages() {
         let c = pair(DelayProfile::Decaying { a: 1.0, b: 0.0 });
-        assert_eq!(
-            Network::new(&c, 2, 1, &initial(2)).err().map(|e| e.path),
-            Some("delay.b".into())
-        );
+        assert_eq!(Network::new(&c, 2, 1, &initial(2)).err().map(|e| e.path), Some("delay.b".into()));
         assert!(Network::new(&pair(DelayProfile::None), 2, 1, &initial(1)).is_err());
         let mut huge = pair(DelayProfile::None);
         huge.message_period = 1e-9;
-        assert_eq!(
-            Network::new(&huge, 2, 1, &initial(2)).err().map(|e| e.path),
-            Some("history".into())
-        );
+        assert_eq!(Network::new(&huge, 2, 1, &initial(2)).err().map(|e| e.path), Some("history".into()));
     }
 }

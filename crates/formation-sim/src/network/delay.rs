@@ -81,10 +81,7 @@ impl DelayProfile {
             Self::Decaying { a, .. } => a,
             Self::Growing { .. } => self.at(d),
             Self::Piecewise { ref points } => {
-                let inside = points
-                    .iter()
-                    .filter(|p| p[0] >= 0.0 && p[0] <= d)
-                    .map(|p| p[1]);
+                let inside = points.iter().filter(|p| p[0] >= 0.0 && p[0] <= d).map(|p| p[1]);
                 inside.fold(self.at(0.0).max(self.at(d)), f64::max)
             }
             Self::Random { max, .. } => max,
@@ -164,10 +161,7 @@ impl DelayProfile {
                     if !p[0].is_finite() || !p[1].is_finite() || p[1] < 0.0 {
                         return Err(ConfigError::new(
                             path,
-                            format!(
-                                "a point is [t, T] with finite t and finite T >= 0, got [{}, {}]",
-                                p[0], p[1]
-                            ),
+                            format!("a point is [t, T] with finite t and finite T >= 0, got [{}, {}]", p[0], p[1]),
                         ));
                     }
                     if k > 0 && p[0] <= points[k - 1][0] {
@@ -201,10 +195,7 @@ fn non_negative(path: &str, value: f64) -> Result<(), ConfigError> {
     if value.is_finite() && value >= 0.0 {
         Ok(())
     } else {
-        Err(ConfigError::new(
-            path,
-            format!("a delay must be finite and >= 0 s, got {value}"),
-        ))
+        Err(ConfigError::new(path, format!("a delay must be finite and >= 0 s, got {value}")))
     }
 }
 
@@ -212,10 +203,7 @@ fn positive(path: &str, value: f64, what: &str) -> Result<(), ConfigError> {
     if value.is_finite() && value > 0.0 {
         Ok(())
     } else {
-        Err(ConfigError::new(
-            path,
-            format!("{what} must be finite and > 0, got {value}"),
-        ))
+        Err(ConfigError::new(path, format!("{what} must be finite and > 0, got {value}")))
     }
 }
 
@@ -241,11 +229,7 @@ fn piecewise_max_rate(points: &[[f64; 2]], d: f64) -> f64 {
         return 0.0;
     };
     // the profile is held constant (rate 0) where [0, d] leaves the points' span
-    let mut rate: f64 = if first[0] > 0.0 || last[0] < d || points.len() == 1 {
-        0.0
-    } else {
-        f64::NEG_INFINITY
-    };
+    let mut rate: f64 = if first[0] > 0.0 || last[0] < d || points.len() == 1 { 0.0 } else { f64::NEG_INFINITY };
     for w in points.windows(2) {
         if w[0][0] <= d && w[1][0] >= 0.0 {
             rate = rate.max((w[1][1] - w[0][1]) / (w[1][0] - w[0][0]));
@@ -347,11 +331,7 @@ mod tests {
 
     #[test]
     fn growing_is_capped() {
-        let p = DelayProfile::Growing {
-            a: 2.0,
-            b: 0.01,
-            cap: 4.0,
-        };
+        let p = DelayProfile::Growing { a: 2.0, b: 0.01, cap: 4.0 };
         assert!(close(p.at(0.0), 2.0));
         assert!(close(p.at(50.0), 2.0 * 0.5f64.exp()));
         assert_eq!(p.at(100.0), 4.0); // 2 e^1 = 5.44 > cap
@@ -359,32 +339,20 @@ mod tests {
         assert_eq!(p.max_over(1000.0), 4.0);
         assert!(close(p.max_rate(10.0), 0.01 * 2.0 * 0.1f64.exp()));
         assert!(close(p.max_rate(1000.0), 0.04));
-        assert_eq!(
-            DelayProfile::Growing {
-                a: 2.0,
-                b: 0.01,
-                cap: 2.0
-            }
-            .max_rate(10.0),
-            0.0
-        );
+        assert_eq!(DelayProfile::Growing { a: 2.0, b: 0.01, cap: 2.0 }.max_rate(10.0), 0.0);
         assert!(!p.vanishes());
     }
 
     #[test]
     fn piecewise_interpolates_and_holds_outside() {
-        let p = DelayProfile::Piecewise {
-            points: vec![[1.0, 2.0], [3.0, 0.0]],
-        };
+        let p = DelayProfile::Piecewise { points: vec![[1.0, 2.0], [3.0, 0.0]] };
         assert_eq!(p.at(0.0), 2.0);
         assert!(close(p.at(2.0), 1.0));
         assert_eq!(p.at(5.0), 0.0);
         assert_eq!(p.max_over(10.0), 2.0);
         assert_eq!(p.max_rate(10.0), 0.0); // slope -1, held (0) outside
         assert!(p.vanishes());
-        let up = DelayProfile::Piecewise {
-            points: vec![[0.0, 0.0], [2.0, 1.0], [4.0, 1.5]],
-        };
+        let up = DelayProfile::Piecewise { points: vec![[0.0, 0.0], [2.0, 1.0], [4.0, 1.5]] };
         assert!(close(up.max_rate(10.0), 0.5));
         assert!(close(up.max_over(3.0), 1.25));
         assert!(!up.vanishes());
@@ -392,11 +360,7 @@ mod tests {
 
     #[test]
     fn random_stays_in_bounds_and_is_continuous() {
-        let p = DelayProfile::Random {
-            min: 0.1,
-            max: 0.5,
-            hold: 0.5,
-        };
+        let p = DelayProfile::Random { min: 0.1, max: 0.5, hold: 0.5 };
         let d = RealisedDelay::new(p.clone(), 42, 1, 2);
         let rate = p.max_rate(100.0);
         assert!(close(rate, 0.8));
@@ -412,21 +376,14 @@ mod tests {
             hi = hi.max(v);
             prev = v;
         }
-        assert!(
-            lo < 0.15 && hi > 0.45,
-            "samples should cover [min, max]: {lo}..{hi}"
-        );
+        assert!(lo < 0.15 && hi > 0.45, "samples should cover [min, max]: {lo}..{hi}");
         assert_eq!(p.max_over(100.0), 0.5);
         assert!(!p.vanishes());
     }
 
     #[test]
     fn random_is_deterministic_per_seed_and_link() {
-        let p = DelayProfile::Random {
-            min: 0.0,
-            max: 1.0,
-            hold: 0.2,
-        };
+        let p = DelayProfile::Random { min: 0.0, max: 1.0, hold: 0.2 };
         let a = RealisedDelay::new(p.clone(), 7, 0, 1);
         let same = RealisedDelay::new(p.clone(), 7, 0, 1);
         let other_seed = RealisedDelay::new(p.clone(), 8, 0, 1);
@@ -443,77 +400,17 @@ mod tests {
     #[test]
     fn validation_names_the_refused_parameter() {
         let path = |p: DelayProfile| p.validate().err().map(|e| e.path);
-        assert_eq!(
-            path(DelayProfile::Constant { value: f64::NAN }),
-            Some("value".into())
-        );
-        assert_eq!(
-            path(DelayProfile::Constant { value: -1.0 }),
-            Some("value".into())
-        );
-        assert_eq!(
-            path(DelayProfile::Decaying { a: 0.2, b: 0.0 }),
-            Some("b".into())
-        );
-        assert_eq!(
-            path(DelayProfile::Decaying { a: -0.2, b: 1.0 }),
-            Some("a".into())
-        );
-        assert_eq!(
-            path(DelayProfile::Growing {
-                a: 2.0,
-                b: 0.01,
-                cap: 1.0
-            }),
-            Some("cap".into())
-        );
-        assert_eq!(
-            path(DelayProfile::Growing {
-                a: 2.0,
-                b: f64::INFINITY,
-                cap: 3.0
-            }),
-            Some("b".into())
-        );
-        assert_eq!(
-            path(DelayProfile::Piecewise { points: vec![] }),
-            Some("points".into())
-        );
-        assert_eq!(
-            path(DelayProfile::Piecewise {
-                points: vec![[0.0, 1.0], [0.0, 2.0]]
-            }),
-            Some("points[1]".into())
-        );
-        assert_eq!(
-            path(DelayProfile::Piecewise {
-                points: vec![[0.0, 1.0], [1.0, -2.0]]
-            }),
-            Some("points[1]".into())
-        );
-        assert_eq!(
-            path(DelayProfile::Random {
-                min: 0.5,
-                max: 0.1,
-                hold: 1.0
-            }),
-            Some("max".into())
-        );
-        assert_eq!(
-            path(DelayProfile::Random {
-                min: 0.0,
-                max: 0.1,
-                hold: 0.0
-            }),
-            Some("hold".into())
-        );
-        assert_eq!(
-            path(DelayProfile::Growing {
-                a: 2.0,
-                b: 0.01,
-                cap: 4.0
-            }),
-            None
-        );
+        assert_eq!(path(DelayProfile::Constant { value: f64::NAN }), Some("value".into()));
+        assert_eq!(path(DelayProfile::Constant { value: -1.0 }), Some("value".into()));
+        assert_eq!(path(DelayProfile::Decaying { a: 0.2, b: 0.0 }), Some("b".into()));
+        assert_eq!(path(DelayProfile::Decaying { a: -0.2, b: 1.0 }), Some("a".into()));
+        assert_eq!(path(DelayProfile::Growing { a: 2.0, b: 0.01, cap: 1.0 }), Some("cap".into()));
+        assert_eq!(path(DelayProfile::Growing { a: 2.0, b: f64::INFINITY, cap: 3.0 }), Some("b".into()));
+        assert_eq!(path(DelayProfile::Piecewise { points: vec![] }), Some("points".into()));
+        assert_eq!(path(DelayProfile::Piecewise { points: vec![[0.0, 1.0], [0.0, 2.0]] }), Some("points[1]".into()));
+        assert_eq!(path(DelayProfile::Piecewise { points: vec![[0.0, 1.0], [1.0, -2.0]] }), Some("points[1]".into()));
+        assert_eq!(path(DelayProfile::Random { min: 0.5, max: 0.1, hold: 1.0 }), Some("max".into()));
+        assert_eq!(path(DelayProfile::Random { min: 0.0, max: 0.1, hold: 0.0 }), Some("hold".into()));
+        assert_eq!(path(DelayProfile::Growing { a: 2.0, b: 0.01, cap: 4.0 }), None);
     }
 }

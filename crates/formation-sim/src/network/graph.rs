@@ -6,11 +6,7 @@ use super::topology::Edge;
 fn adjacency(n: usize, links: &[Edge], reverse: bool) -> (Vec<usize>, Vec<usize>) {
     let mut offsets = vec![0usize; n + 1];
     let ends = |e: &Edge| {
-        if reverse {
-            (e.to, e.from)
-        } else {
-            (e.from, e.to)
-        }
+        if reverse { (e.to, e.from) } else { (e.from, e.to) }
     };
     for e in links {
         let (a, b) = ends(e);
@@ -56,8 +52,7 @@ fn reachable(n: usize, links: &[Edge], sources: &[usize], reverse: bool) -> Vec<
 /// links naming agents `>= n` are ignored.
 pub fn is_strongly_connected(n: usize, links: &[Edge]) -> bool {
     n == 0
-        || (reachable(n, links, &[0], false).iter().all(|&r| r)
-            && reachable(n, links, &[0], true).iter().all(|&r| r))
+        || (reachable(n, links, &[0], false).iter().all(|&r| r) && reachable(n, links, &[0], true).iter().all(|&r| r))
 }
 
 /// `hears[i]`: whether agent `i` hears some agent of `targets` (a pinned or leader agent
@@ -71,23 +66,13 @@ mod tests {
     use super::*;
 
     fn chain(n: usize) -> Vec<Edge> {
-        (1..n)
-            .map(|i| Edge {
-                from: i - 1,
-                to: i,
-                weight: 1.0,
-            })
-            .collect()
+        (1..n).map(|i| Edge { from: i - 1, to: i, weight: 1.0 }).collect()
     }
 
     #[test]
     fn ring_is_strongly_connected() {
         let mut links = chain(5);
-        links.push(Edge {
-            from: 4,
-            to: 0,
-            weight: 1.0,
-        });
+        links.push(Edge { from: 4, to: 0, weight: 1.0 });
         assert!(is_strongly_connected(5, &links));
     }
 
@@ -95,11 +80,7 @@ mod tests {
     fn chain_is_not_strongly_connected() {
         assert!(!is_strongly_connected(5, &chain(5)));
         let mut both = chain(5);
-        both.extend(chain(5).into_iter().map(|e| Edge {
-            from: e.to,
-            to: e.from,
-            weight: 1.0,
-        }));
+        both.extend(chain(5).into_iter().map(|e| Edge { from: e.to, to: e.from, weight: 1.0 }));
         assert!(is_strongly_connected(5, &both));
         assert!(is_strongly_connected(1, &[]));
         assert!(!is_strongly_connected(2, &[]));
@@ -109,14 +90,8 @@ mod tests {
     fn reaches_follows_link_direction() {
         // 0 -> 1 -> 2 -> 3, 4 isolated
         let links = chain(4);
-        assert_eq!(
-            reaches(5, &links, &[1]),
-            vec![false, true, true, true, false]
-        );
-        assert_eq!(
-            reaches(5, &links, &[3, 4]),
-            vec![false, false, false, true, true]
-        );
+        assert_eq!(reaches(5, &links, &[1]), vec![false, true, true, true, false]);
+        assert_eq!(reaches(5, &links, &[3, 4]), vec![false, false, false, true, true]);
         assert_eq!(reaches(5, &links, &[]), vec![false; 5]);
         assert_eq!(reaches(5, &links, &[9]), vec![false; 5]);
     }

@@ -33,11 +33,7 @@ impl SenderHistory {
     /// An empty history of `capacity` slots for agent `sender`, reading `initial` until it
     /// broadcasts.
     pub(crate) fn new(sender: u16, capacity: usize, initial: &Message<f64>) -> Self {
-        let initial = Message {
-            sender,
-            stamp: f64::NEG_INFINITY,
-            ..*initial
-        };
+        let initial = Message { sender, stamp: f64::NEG_INFINITY, ..*initial };
         Self {
             times: vec![f64::NEG_INFINITY; capacity],
             messages: vec![initial; capacity],
@@ -77,11 +73,7 @@ impl SenderHistory {
         }
         let k = self.slot(self.next_seq);
         self.times[k] = t;
-        self.messages[k] = Message {
-            sender: self.initial.sender,
-            stamp: t,
-            ..*message
-        };
+        self.messages[k] = Message { sender: self.initial.sender, stamp: t, ..*message };
         self.next_seq += 1;
         true
     }
@@ -163,26 +155,13 @@ mod tests {
     }
 
     fn link(capacity: usize) -> Link {
-        Link::new(
-            0,
-            1,
-            1.0,
-            RealisedDelay::new(DelayProfile::None, 0, 0, 1),
-            0,
-            capacity,
-        )
+        Link::new(0, 1, 1.0, RealisedDelay::new(DelayProfile::None, 0, 0, 1), 0, capacity)
     }
 
     #[test]
     fn every_field_is_interpolated() {
         let m = interpolate(&message(1.0), &message(2.0), 0.25);
-        assert_eq!(
-            m,
-            Message {
-                stamp: 1.25,
-                ..message(1.25)
-            }
-        );
+        assert_eq!(m, Message { stamp: 1.25, ..message(1.25) });
     }
 
     #[test]
@@ -195,10 +174,7 @@ mod tests {
         }
         assert_eq!((h.times.len(), h.messages.len()), (64, 64));
         assert_eq!(h.times.capacity(), 64);
-        assert_eq!(
-            h.read(998.5, &l),
-            Read::Sample(interpolate(&message(998.0), &message(999.0), 0.5))
-        );
+        assert_eq!(h.read(998.5, &l), Read::Sample(interpolate(&message(998.0), &message(999.0), 0.5)));
         // older than what is kept: the oldest kept broadcast, never a panic
         assert_eq!(h.read(3.0, &l), Read::Sample(message(936.0)));
     }

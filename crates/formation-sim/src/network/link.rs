@@ -30,26 +30,10 @@ pub(crate) struct Link {
 
 impl Link {
     /// A link whose record has `capacity` slots (a multiple of 64, the sender history's).
-    pub(crate) fn new(
-        from: usize,
-        to: usize,
-        weight: f64,
-        delay: RealisedDelay,
-        seed: u64,
-        capacity: usize,
-    ) -> Self {
+    pub(crate) fn new(from: usize, to: usize, weight: f64, delay: RealisedDelay, seed: u64, capacity: usize) -> Self {
         debug_assert!(capacity.is_multiple_of(64) && capacity > 0);
         let rng = Rng::new(seed, LOSS_STREAM_TAG ^ link_id(from, to));
-        Self {
-            from,
-            to,
-            weight,
-            delay,
-            rng,
-            bits: vec![0; capacity / 64],
-            delivered: 0,
-            lost: 0,
-        }
+        Self { from, to, weight, delay, rng, bits: vec![0; capacity / 64], delivered: 0, lost: 0 }
     }
 
     fn slots(&self) -> u64 {
@@ -87,11 +71,7 @@ impl Link {
             }
             let pos = (s % slots) as usize;
             let b = pos % 64;
-            let mask = if b == 63 {
-                u64::MAX
-            } else {
-                (1u64 << (b + 1)) - 1
-            };
+            let mask = if b == 63 { u64::MAX } else { (1u64 << (b + 1)) - 1 };
             let word = self.bits[pos / 64] & mask;
             if word != 0 {
                 let high = 63 - word.leading_zeros() as u64;
@@ -111,14 +91,7 @@ mod tests {
     use crate::network::DelayProfile;
 
     fn link(capacity: usize, seed: u64) -> Link {
-        Link::new(
-            0,
-            1,
-            1.0,
-            RealisedDelay::new(DelayProfile::None, seed, 0, 1),
-            seed,
-            capacity,
-        )
+        Link::new(0, 1, 1.0, RealisedDelay::new(DelayProfile::None, seed, 0, 1), seed, capacity)
     }
 
     #[test]

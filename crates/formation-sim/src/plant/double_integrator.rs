@@ -54,7 +54,8 @@ impl AgentModel for DoubleIntegrator {
 
     fn fault(&self, x: &[f64]) -> Option<String> {
         let speed = Vec3::new(x[3], x[4], x[5]).norm();
-        (speed > self.max_speed).then(|| format!("speed {speed:.1} m/s exceeds {} m/s: the run diverged", self.max_speed))
+        (speed > self.max_speed)
+            .then(|| format!("speed {speed:.1} m/s exceeds {} m/s: the run diverged", self.max_speed))
     }
 }
 
@@ -66,7 +67,13 @@ mod tests {
     fn force_over_mass_is_the_acceleration() {
         let m = DoubleIntegrator { mass: 2.0, position: Vec3::zeros(), velocity: Vec3::x(), max_speed: 1e3 };
         let mut dx = [0.0; 6];
-        m.derivative(&m.initial_state(), &Actuation::Force(Vec3::new(2.0, 0.0, -4.0)), Vec3::new(0.0, 1.0, 0.0), Vec3::new(9.0, 9.0, 9.0), &mut dx);
+        m.derivative(
+            &m.initial_state(),
+            &Actuation::Force(Vec3::new(2.0, 0.0, -4.0)),
+            Vec3::new(0.0, 1.0, 0.0),
+            Vec3::new(9.0, 9.0, 9.0),
+            &mut dx,
+        );
         assert_eq!(dx, [1.0, 0.0, 0.0, 1.0, 0.5, -2.0]);
     }
 }

@@ -74,7 +74,12 @@ impl AgentModel for FixedWingPointMass {
         let speed = v.norm();
         let heading = v.y.atan2(v.x);
         let path = if speed > 0.0 { (v.z / speed).clamp(-1.0, 1.0).asin() } else { 0.0 };
-        OwnState { position: Vec3::new(x[0], x[1], x[2]), velocity: v, attitude: Vec3::new(0.0, path, heading), angular_rate: Vec3::zeros() }
+        OwnState {
+            position: Vec3::new(x[0], x[1], x[2]),
+            velocity: v,
+            attitude: Vec3::new(0.0, path, heading),
+            angular_rate: Vec3::zeros(),
+        }
     }
 
     fn unknown_force(&self, x: &[f64], input: &Actuation<f64>, force: Vec3<f64>, wind: Vec3<f64>) -> Vec3<f64> {

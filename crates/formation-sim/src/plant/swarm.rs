@@ -55,7 +55,8 @@ impl<M: AgentModel> Plant for Swarm<M> {
 
     fn derivative<E: Environment>(&self, t: f64, x: &[f64], inputs: &[Actuation<f64>], env: &E, dx: &mut [f64]) {
         let n = M::STATE_LEN;
-        for (i, ((agent, xi), dxi)) in self.agents.iter().zip(x.chunks_exact(n)).zip(dx.chunks_exact_mut(n)).enumerate() {
+        for (i, ((agent, xi), dxi)) in self.agents.iter().zip(x.chunks_exact(n)).zip(dx.chunks_exact_mut(n)).enumerate()
+        {
             agent.derivative(xi, &inputs[i], env.force(i, t), env.wind(i, t), dxi);
         }
     }

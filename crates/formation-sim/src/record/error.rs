@@ -58,14 +58,8 @@ impl RecordError {
     /// An MCAP error, unwrapped to [`RecordError::Io`] when it is an IO error.
     pub(crate) fn mcap(path: &std::path::Path, source: mcap::McapError) -> Self {
         match source {
-            mcap::McapError::Io(source) => Self::Io {
-                path: path.to_path_buf(),
-                source,
-            },
-            source => Self::Mcap {
-                path: path.to_path_buf(),
-                source,
-            },
+            mcap::McapError::Io(source) => Self::Io { path: path.to_path_buf(), source },
+            source => Self::Mcap { path: path.to_path_buf(), source },
         }
     }
 }

@@ -25,36 +25,11 @@ pub const BODY_DIAMETER: f64 = 2.0;
 /// The arrow is as long as the distance the agent flies in this time [s].
 const ARROW_TIME: f64 = 1.0;
 
-const SAFE: Color = Color {
-    r: 0.2,
-    g: 0.5,
-    b: 1.0,
-    a: 0.25,
-};
-const BREACHED: Color = Color {
-    r: 1.0,
-    g: 0.15,
-    b: 0.1,
-    a: 0.4,
-};
-const BODY: Color = Color {
-    r: 0.1,
-    g: 0.2,
-    b: 0.6,
-    a: 1.0,
-};
-const ARROW: Color = Color {
-    r: 1.0,
-    g: 0.8,
-    b: 0.1,
-    a: 1.0,
-};
-const LABEL: Color = Color {
-    r: 1.0,
-    g: 1.0,
-    b: 1.0,
-    a: 1.0,
-};
+const SAFE: Color = Color { r: 0.2, g: 0.5, b: 1.0, a: 0.25 };
+const BREACHED: Color = Color { r: 1.0, g: 0.15, b: 0.1, a: 0.4 };
+const BODY: Color = Color { r: 0.1, g: 0.2, b: 0.6, a: 1.0 };
+const ARROW: Color = Color { r: 1.0, g: 0.8, b: 0.1, a: 1.0 };
+const LABEL: Color = Color { r: 1.0, g: 1.0, b: 1.0, a: 1.0 };
 
 /// `foxglove.SceneUpdate`: entities to add or replace.
 #[derive(Serialize)]
@@ -139,27 +114,14 @@ struct TextPrimitive {
     text: String,
 }
 
-const IDENTITY: Quaternion = Quaternion {
-    x: 0.0,
-    y: 0.0,
-    z: 0.0,
-    w: 1.0,
-};
+const IDENTITY: Quaternion = Quaternion { x: 0.0, y: 0.0, z: 0.0, w: 1.0 };
 
 fn vector(v: [f64; 3]) -> Vector3 {
-    Vector3 {
-        x: v[0],
-        y: v[1],
-        z: v[2],
-    }
+    Vector3 { x: v[0], y: v[1], z: v[2] }
 }
 
 fn ball(diameter: f64) -> Vector3 {
-    Vector3 {
-        x: diameter,
-        y: diameter,
-        z: diameter,
-    }
+    Vector3 { x: diameter, y: diameter, z: diameter }
 }
 
 /// The scene of `frame`: one entity per agent (see the module docs).
@@ -192,10 +154,7 @@ pub(crate) fn scene_update(frame: &Frame, safety_distance: f64, stamp: Stamp) ->
             }
             let breached = agent.barrier_breached || (pair_too_close && metrics.min_pair.contains(&i));
             let position = vector(agent.position);
-            let at = Pose {
-                position,
-                orientation: IDENTITY,
-            };
+            let at = Pose { position, orientation: IDENTITY };
             if safety_distance > 0.0 {
                 entity.spheres.push(SpherePrimitive {
                     pose: at,
@@ -203,23 +162,13 @@ pub(crate) fn scene_update(frame: &Frame, safety_distance: f64, stamp: Stamp) ->
                     color: if breached { BREACHED } else { SAFE },
                 });
             }
-            entity.spheres.push(SpherePrimitive {
-                pose: at,
-                size: ball(BODY_DIAMETER),
-                color: BODY,
-            });
+            entity.spheres.push(SpherePrimitive { pose: at, size: ball(BODY_DIAMETER), color: BODY });
             if let Some(arrow) = velocity_arrow(position, agent.velocity) {
                 entity.arrows.push(arrow);
             }
-            let above = Vector3 {
-                z: position.z + BODY_DIAMETER,
-                ..position
-            };
+            let above = Vector3 { z: position.z + BODY_DIAMETER, ..position };
             entity.texts.push(TextPrimitive {
-                pose: Pose {
-                    position: above,
-                    orientation: IDENTITY,
-                },
+                pose: Pose { position: above, orientation: IDENTITY },
                 billboard: true,
                 font_size: 14.0,
                 scale_invariant: true,
@@ -229,10 +178,7 @@ pub(crate) fn scene_update(frame: &Frame, safety_distance: f64, stamp: Stamp) ->
             entity
         })
         .collect();
-    SceneUpdate {
-        deletions: [],
-        entities,
-    }
+    SceneUpdate { deletions: [], entities }
 }
 
 /// An arrow from `tail` along `velocity`, or `None` when the velocity is zero or not finite.
@@ -250,15 +196,7 @@ fn velocity_arrow(tail: Vector3, velocity: [f64; 3]) -> Option<ArrowPrimitive> {
     let q = rotation.quaternion();
     let length = speed * ARROW_TIME;
     Some(ArrowPrimitive {
-        pose: Pose {
-            position: tail,
-            orientation: Quaternion {
-                x: q.i,
-                y: q.j,
-                z: q.k,
-                w: q.w,
-            },
-        },
+        pose: Pose { position: tail, orientation: Quaternion { x: q.i, y: q.j, z: q.k, w: q.w } },
         shaft_length: 0.8 * length,
         shaft_diameter: 0.2 * BODY_DIAMETER,
         head_length: 0.2 * length,
@@ -275,34 +213,16 @@ pub(crate) fn scene_update_schema() -> Value {
         vec![
             ("timestamp", time("Timestamp of the entity")),
             ("frame_id", string("Frame of reference")),
-            (
-                "id",
-                string("Identifier for the entity, replacing any prior entity with the same id"),
-            ),
-            (
-                "lifetime",
-                duration("Time after which the entity is removed; zero keeps it"),
-            ),
-            (
-                "frame_locked",
-                boolean("Whether the entity follows `frame_id` as it moves"),
-            ),
+            ("id", string("Identifier for the entity, replacing any prior entity with the same id")),
+            ("lifetime", duration("Time after which the entity is removed; zero keeps it")),
+            ("frame_locked", boolean("Whether the entity follows `frame_id` as it moves")),
             ("metadata", array(key_value(), "Additional user-provided metadata")),
             ("arrows", array(arrow_primitive(), "Arrow primitives")),
-            (
-                "cubes",
-                array(sized_primitive("foxglove.CubePrimitive"), "Cube primitives"),
-            ),
-            (
-                "spheres",
-                array(sized_primitive("foxglove.SpherePrimitive"), "Sphere primitives"),
-            ),
+            ("cubes", array(sized_primitive("foxglove.CubePrimitive"), "Cube primitives")),
+            ("spheres", array(sized_primitive("foxglove.SpherePrimitive"), "Sphere primitives")),
             ("cylinders", array(cylinder_primitive(), "Cylinder primitives")),
             ("lines", array(line_primitive(), "Line primitives")),
-            (
-                "triangles",
-                array(triangle_list_primitive(), "Triangle list primitives"),
-            ),
+            ("triangles", array(triangle_list_primitive(), "Triangle list primitives")),
             ("texts", array(text_primitive(), "Text primitives")),
             ("models", array(model_primitive(), "Model primitives")),
         ],
@@ -311,10 +231,7 @@ pub(crate) fn scene_update_schema() -> Value {
         "foxglove.SceneEntityDeletion",
         "Command to remove previously published entities",
         vec![
-            (
-                "timestamp",
-                time("Only matching entities earlier than this timestamp are deleted"),
-            ),
+            ("timestamp", time("Only matching entities earlier than this timestamp are deleted")),
             (
                 "type",
                 json!({
@@ -354,11 +271,7 @@ fn object(title: &str, description: &str, properties: Vec<(&str, Value)>) -> Val
 }
 
 fn time(description: &str) -> Value {
-    let mut t = object(
-        "time",
-        description,
-        vec![("sec", integer("seconds")), ("nsec", nanoseconds())],
-    );
+    let mut t = object("time", description, vec![("sec", integer("seconds")), ("nsec", nanoseconds())]);
     t["required"] = json!([]);
     t
 }
@@ -367,10 +280,7 @@ fn duration(description: &str) -> Value {
     let mut d = object(
         "duration",
         description,
-        vec![
-            ("sec", json!({ "type": "integer", "description": "seconds" })),
-            ("nsec", nanoseconds()),
-        ],
+        vec![("sec", json!({ "type": "integer", "description": "seconds" })), ("nsec", nanoseconds())],
     );
     d["required"] = json!([]);
     d
@@ -384,11 +294,7 @@ fn vector3(title: &str, description: &str) -> Value {
     object(
         title,
         description,
-        vec![
-            ("x", number("x coordinate")),
-            ("y", number("y coordinate")),
-            ("z", number("z coordinate")),
-        ],
+        vec![("x", number("x coordinate")), ("y", number("y coordinate")), ("z", number("z coordinate"))],
     )
 }
 
@@ -396,21 +302,13 @@ fn pose(description: &str) -> Value {
     let orientation = object(
         "foxglove.Quaternion",
         "Quaternion denoting orientation in 3D space",
-        vec![
-            ("x", number("x value")),
-            ("y", number("y value")),
-            ("z", number("z value")),
-            ("w", number("w value")),
-        ],
+        vec![("x", number("x value")), ("y", number("y value")), ("z", number("z value")), ("w", number("w value"))],
     );
     object(
         "foxglove.Pose",
         description,
         vec![
-            (
-                "position",
-                vector3("foxglove.Vector3", "Point denoting position in 3D space"),
-            ),
+            ("position", vector3("foxglove.Vector3", "Point denoting position in 3D space")),
             ("orientation", orientation),
         ],
     )
@@ -434,10 +332,7 @@ fn points(description: &str) -> Value {
 }
 
 fn indices() -> Value {
-    array(
-        json!({ "type": "integer", "minimum": 0 }),
-        "Indices into `points` and `colors`",
-    )
+    array(json!({ "type": "integer", "minimum": 0 }), "Indices into `points` and `colors`")
 }
 
 fn key_value() -> Value {
@@ -465,10 +360,7 @@ fn arrow_primitive() -> Value {
         "foxglove.ArrowPrimitive",
         "A primitive representing an arrow",
         vec![
-            (
-                "pose",
-                pose("Position of the tail; identity orientation points along +x"),
-            ),
+            ("pose", pose("Position of the tail; identity orientation points along +x")),
             ("shaft_length", number("Length of the arrow shaft")),
             ("shaft_diameter", number("Diameter of the arrow shaft")),
             ("head_length", number("Length of the arrow head")),
@@ -485,14 +377,8 @@ fn cylinder_primitive() -> Value {
         vec![
             ("pose", pose("Position of the center and orientation")),
             ("size", vector3("foxglove.Vector3", "Size of the bounding box")),
-            (
-                "bottom_scale",
-                number("0-1, ratio of the bottom face diameter to the bounding box"),
-            ),
-            (
-                "top_scale",
-                number("0-1, ratio of the top face diameter to the bounding box"),
-            ),
+            ("bottom_scale", number("0-1, ratio of the bottom face diameter to the bounding box")),
+            ("top_scale", number("0-1, ratio of the top face diameter to the bounding box")),
             ("color", color("Color of the cylinder")),
         ],
     )
@@ -561,16 +447,10 @@ fn model_primitive() -> Value {
             ("pose", pose("Origin of model relative to reference frame")),
             ("scale", vector3("foxglove.Vector3", "Scale factor along each axis")),
             ("color", color("Color used if `override_color` is true")),
-            (
-                "override_color",
-                boolean("Whether to use `color` instead of the model's materials"),
-            ),
+            ("override_color", boolean("Whether to use `color` instead of the model's materials")),
             ("url", string("URL pointing to the model file")),
             ("media_type", string("Media type of the embedded model")),
-            (
-                "data",
-                json!({ "type": "string", "contentEncoding": "base64", "description": "Embedded model" }),
-            ),
+            ("data", json!({ "type": "string", "contentEncoding": "base64", "description": "Embedded model" })),
         ],
     )
 }
@@ -620,10 +500,7 @@ mod tests {
         let schema = scene_update_schema();
         assert_eq!(foxglove_parsable(&schema), Ok(()));
         let f = frame(
-            vec![
-                agent([0.0, 0.0, 10.0], [3.0, 4.0, 0.0], false),
-                agent([5.0, 0.0, 10.0], [0.0; 3], true),
-            ],
+            vec![agent([0.0, 0.0, 10.0], [3.0, 4.0, 0.0], false), agent([5.0, 0.0, 10.0], [0.0; 3], true)],
             5.0,
             [0, 1],
         );
@@ -639,32 +516,15 @@ mod tests {
 
     #[test]
     fn close_pair_and_breached_barrier_turn_the_safety_sphere_red() {
-        let safe = frame(
-            vec![
-                agent([0.0; 3], [0.0; 3], false),
-                agent([9.0, 0.0, 0.0], [0.0; 3], false),
-            ],
-            9.0,
-            [0, 1],
-        );
+        let safe = frame(vec![agent([0.0; 3], [0.0; 3], false), agent([9.0, 0.0, 0.0], [0.0; 3], false)], 9.0, [0, 1]);
         let red = |f: &Frame, i: usize| {
             to_json(&scene_update(f, 8.0, Stamp::ZERO))["entities"][i]["spheres"][0]["color"]["r"] == 1.0
         };
         assert!(!red(&safe, 0) && !red(&safe, 1));
-        let close = frame(
-            vec![
-                agent([0.0; 3], [0.0; 3], false),
-                agent([7.0, 0.0, 0.0], [0.0; 3], false),
-            ],
-            7.0,
-            [0, 1],
-        );
+        let close = frame(vec![agent([0.0; 3], [0.0; 3], false), agent([7.0, 0.0, 0.0], [0.0; 3], false)], 7.0, [0, 1]);
         assert!(red(&close, 0) && red(&close, 1));
-        let breached = frame(
-            vec![agent([0.0; 3], [0.0; 3], true), agent([9.0, 0.0, 0.0], [0.0; 3], false)],
-            9.0,
-            [0, 1],
-        );
+        let breached =
+            frame(vec![agent([0.0; 3], [0.0; 3], true), agent([9.0, 0.0, 0.0], [0.0; 3], false)], 9.0, [0, 1]);
         assert!(red(&breached, 0) && !red(&breached, 1));
     }
 
@@ -672,10 +532,7 @@ mod tests {
     fn zero_safety_distance_draws_only_the_body() {
         let f = frame(vec![agent([0.0; 3], [0.0; 3], false)], f64::INFINITY, [0, 0]);
         let message = to_json(&scene_update(&f, 0.0, Stamp::ZERO));
-        let spheres = message["entities"][0]["spheres"]
-            .as_array()
-            .cloned()
-            .unwrap_or_default();
+        let spheres = message["entities"][0]["spheres"].as_array().cloned().unwrap_or_default();
         assert_eq!(spheres.len(), 1);
         assert_eq!(spheres[0]["size"]["x"], BODY_DIAMETER);
     }
@@ -697,11 +554,7 @@ mod tests {
 
     #[test]
     fn non_finite_position_hides_the_agent_instead_of_writing_null() {
-        let f = frame(
-            vec![agent([f64::NAN, 0.0, 0.0], [1.0, 0.0, 0.0], false)],
-            f64::INFINITY,
-            [0, 0],
-        );
+        let f = frame(vec![agent([f64::NAN, 0.0, 0.0], [1.0, 0.0, 0.0], false)], f64::INFINITY, [0, 0]);
         let message = to_json(&scene_update(&f, 8.0, Stamp::ZERO));
         let entity = &message["entities"][0];
         assert_eq!(entity["id"], "agent/0");

@@ -40,10 +40,7 @@ impl RecordMeta {
     /// Why this metadata cannot describe a recording, if it cannot.
     pub(crate) fn problem(&self) -> Option<String> {
         if !(self.safety_distance.is_finite() && self.safety_distance >= 0.0) {
-            return Some(format!(
-                "safety_distance must be finite and non-negative, got {}",
-                self.safety_distance
-            ));
+            return Some(format!("safety_distance must be finite and non-negative, got {}", self.safety_distance));
         }
         if self.agent_count == 0 {
             return Some("agent_count must be at least 1".to_string());
@@ -90,10 +87,7 @@ pub(crate) fn meta_schema() -> Value {
             ("safety_distance", safety_distance),
             ("controller", string("controller name")),
             ("plant", string("plant name")),
-            (
-                "term_names",
-                array(string("term name"), "command breakdown terms, in order"),
-            ),
+            ("term_names", array(string("term name"), "command breakdown terms, in order")),
         ],
         vec![],
     )
@@ -137,36 +131,12 @@ mod tests {
     #[test]
     fn bad_safety_distance_no_agents_and_duplicate_terms_are_refused() {
         assert_eq!(meta().problem(), None);
-        assert_eq!(
-            RecordMeta {
-                safety_distance: 0.0,
-                ..meta()
-            }
-            .problem(),
-            None
-        );
-        assert!(
-            RecordMeta {
-                agent_count: 0,
-                ..meta()
-            }
-            .problem()
-            .is_some()
-        );
+        assert_eq!(RecordMeta { safety_distance: 0.0, ..meta() }.problem(), None);
+        assert!(RecordMeta { agent_count: 0, ..meta() }.problem().is_some());
         for d in [-1.0, f64::NAN, f64::INFINITY] {
-            assert!(
-                RecordMeta {
-                    safety_distance: d,
-                    ..meta()
-                }
-                .problem()
-                .is_some()
-            );
+            assert!(RecordMeta { safety_distance: d, ..meta() }.problem().is_some());
         }
-        let twice = RecordMeta {
-            term_names: vec!["a".into(), "a".into()],
-            ..meta()
-        };
+        let twice = RecordMeta { term_names: vec!["a".into(), "a".into()], ..meta() };
         assert!(twice.problem().is_some_and(|p| p.contains("`a`")));
     }
 }

@@ -62,22 +62,10 @@ pub(crate) fn metrics_schema() -> Value {
         "Swarm-wide metrics at one time",
         vec![
             ("time", number("simulation time [s]")),
-            (
-                "min_distance",
-                number("minimum pairwise distance [m]; absent when not finite"),
-            ),
-            (
-                "min_pair",
-                array_of_len(integer("agent index"), 2, "the agents at the minimum distance"),
-            ),
-            (
-                "sync_error",
-                number("synchronisation error mu(t); absent when not finite"),
-            ),
-            (
-                "formation_error",
-                number("formation error [m]; absent when undefined or not finite"),
-            ),
+            ("min_distance", number("minimum pairwise distance [m]; absent when not finite")),
+            ("min_pair", array_of_len(integer("agent index"), 2, "the agents at the minimum distance")),
+            ("sync_error", number("synchronisation error mu(t); absent when not finite")),
+            ("formation_error", number("formation error [m]; absent when undefined or not finite")),
             ("link_count", integer("communication links up")),
         ],
         vec![("disturbance_error", disturbance_error)],

@@ -54,10 +54,7 @@ struct Sink {
 
 impl core::fmt::Debug for Recorder {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-        f.debug_struct("Recorder")
-            .field("path", &self.sink.path)
-            .field("frames", &self.frames)
-            .finish_non_exhaustive()
+        f.debug_struct("Recorder").field("path", &self.sink.path).field("frames", &self.frames).finish_non_exhaustive()
     }
 }
 
@@ -83,22 +80,12 @@ impl Recorder {
     /// `formation`, the schemas and the channels.
     pub fn create(path: &Path, meta: &RecordMeta) -> Result<Self, RecordError> {
         if let Some(reason) = meta.problem() {
-            return Err(RecordError::InvalidMeta {
-                path: path.to_path_buf(),
-                reason,
-            });
+            return Err(RecordError::InvalidMeta { path: path.to_path_buf(), reason });
         }
-        let file = File::create(path).map_err(|source| RecordError::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let file = File::create(path).map_err(|source| RecordError::Io { path: path.to_path_buf(), source })?;
         let options = WriteOptions::new()
             // fixed: no host name, no date; changes only with these crates' versions
-            .library(format!(
-                "formation-sim/{} {}",
-                env!("CARGO_PKG_VERSION"),
-                mcap::LIBRARY_IDENTIFIER
-            ))
+            .library(format!("formation-sim/{} {}", env!("CARGO_PKG_VERSION"), mcap::LIBRARY_IDENTIFIER))
             // zstd's multi-threaded output differs from its single-threaded one, and the
             // default thread count is the machine's: fix it so every machine writes the same bytes
             .compression_threads(0);
@@ -107,35 +94,20 @@ impl Recorder {
         // before the schemas and channels, which open the first chunk: writing metadata
         // closes the open chunk, and would leave one holding no message
         writer
-            .write_metadata(&Metadata {
-                name: METADATA_NAME.to_string(),
-                metadata: meta.metadata(),
-            })
+            .write_metadata(&Metadata { name: METADATA_NAME.to_string(), metadata: meta.metadata() })
             .map_err(mcap_error)?;
         let mut channel = |topic: &str, name: &str, schema: serde_json::Value| -> Result<u16, RecordError> {
-            let schema_id = writer
-                .add_schema(name, SCHEMA_ENCODING, &to_text(&schema))
-                .map_err(mcap_error)?;
-            writer
-                .add_channel(schema_id, topic, MESSAGE_ENCODING, &BTreeMap::new())
-                .map_err(mcap_error)
+            let schema_id = writer.add_schema(name, SCHEMA_ENCODING, &to_text(&schema)).map_err(mcap_error)?;
+            writer.add_channel(schema_id, topic, MESSAGE_ENCODING, &BTreeMap::new()).map_err(mcap_error)
         };
         let channels = Channels {
             meta: channel(META_TOPIC, META, meta_schema())?,
             scene: channel(SCENE_TOPIC, SCENE_UPDATE, scene_update_schema())?,
-            state: channel(
-                SWARM_STATE_TOPIC,
-                SWARM_STATE,
-                swarm_state_schema(meta.agent_count, &meta.term_names),
-            )?,
+            state: channel(SWARM_STATE_TOPIC, SWARM_STATE, swarm_state_schema(meta.agent_count, &meta.term_names))?,
             metrics: channel(METRICS_TOPIC, METRICS, metrics_schema())?,
         };
         Ok(Self {
-            sink: Sink {
-                path: path.to_path_buf(),
-                writer,
-                buffer: Vec::new(),
-            },
+            sink: Sink { path: path.to_path_buf(), writer, buffer: Vec::new() },
             meta: meta.clone(),
             channels,
             last_nanos: None,
@@ -175,17 +147,11 @@ impl Recorder {
     pub fn finish(self) -> Result<RecordStats, RecordError> {
         let Sink { path, mut writer, .. } = self.sink;
         let summary = writer.finish().map_err(|e| RecordError::mcap(&path, e))?;
-        let file = writer.into_inner().into_inner().map_err(|e| RecordError::Io {
-            path: path.clone(),
-            source: e.into_error(),
-        })?;
-        let bytes = file
-            .metadata()
-            .map_err(|source| RecordError::Io {
-                path: path.clone(),
-                source,
-            })?
-            .len();
+        let file = writer
+            .into_inner()
+            .into_inner()
+            .map_err(|e| RecordError::Io { path: path.clone(), source: e.into_error() })?;
+        let bytes = file.metadata().map_err(|source| RecordError::Io { path: path.clone(), source })?.len();
         let messages = summary.stats.map_or(0, |s| s.message_count);
         Ok(RecordStats { messages, bytes })
     }
@@ -203,10 +169,7 @@ impl Recorder {
             return Err(format!("{} agents, the recording has {n}", frame.agents.len()));
         }
         if let Some((i, agent)) = frame.agents.iter().enumerate().find(|(_, a)| a.terms.len() != terms) {
-            return Err(format!(
-                "agent {i} has {} command terms, term_names has {terms}",
-                agent.terms.len()
-            ));
+            return Err(format!("agent {i} has {} command terms, term_names has {terms}", agent.terms.len()));
         }
         let errors = frame.metrics.disturbance_error.len();
         if errors != 0 && errors != n {
@@ -235,15 +198,8 @@ impl Sink {
             topic,
             source,
         })?;
-        let header = MessageHeader {
-            channel_id: channel,
-            sequence,
-            log_time,
-            publish_time: log_time,
-        };
-        self.writer
-            .write_to_known_channel(&header, &self.buffer)
-            .map_err(|e| RecordError::mcap(&self.path, e))
+        let header = MessageHeader { channel_id: channel, sequence, log_time, publish_time: log_time };
+        self.writer.write_to_known_channel(&header, &self.buffer).map_err(|e| RecordError::mcap(&self.path, e))
     }
 }
 
@@ -394,13 +350,7 @@ mod tests {
         let (meta, frames) = (meta(3), frames(50, 3));
         let stats = record(&path, &meta, &frames);
         let bytes = std::fs::read(&path).expect("read back");
-        assert_eq!(
-            stats,
-            RecordStats {
-                messages: 1 + 3 * 50,
-                bytes: bytes.len() as u64
-            }
-        );
+        assert_eq!(stats, RecordStats { messages: 1 + 3 * 50, bytes: bytes.len() as u64 });
 
         let mut counts: BTreeMap<String, usize> = BTreeMap::new();
         let mut last_time: BTreeMap<String, u64> = BTreeMap::new();
@@ -445,20 +395,14 @@ mod tests {
             }
             *k += 1;
         }
-        let expected: BTreeMap<String, usize> = [
-            (SCENE_TOPIC, 50),
-            (SWARM_STATE_TOPIC, 50),
-            (METRICS_TOPIC, 50),
-            (META_TOPIC, 1),
-        ]
-        .into_iter()
-        .map(|(topic, n)| (topic.to_string(), n))
-        .collect();
+        let expected: BTreeMap<String, usize> =
+            [(SCENE_TOPIC, 50), (SWARM_STATE_TOPIC, 50), (METRICS_TOPIC, 50), (META_TOPIC, 1)]
+                .into_iter()
+                .map(|(topic, n)| (topic.to_string(), n))
+                .collect();
         assert_eq!(counts, expected);
 
-        let summary = mcap::Summary::read(&bytes)
-            .expect("readable")
-            .expect("a summary section");
+        let summary = mcap::Summary::read(&bytes).expect("readable").expect("a summary section");
         assert_eq!(summary.stats.as_ref().map(|s| s.message_count), Some(151));
         assert_eq!(summary.channels.len(), 4);
         assert!(!summary.chunk_indexes.is_empty());
@@ -490,9 +434,7 @@ mod tests {
 
     #[test]
     fn unwritable_path_gives_an_error_naming_it() {
-        let path = std::env::temp_dir()
-            .join("formation-no-such-directory")
-            .join("run.mcap");
+        let path = std::env::temp_dir().join("formation-no-such-directory").join("run.mcap");
         let error = Recorder::create(&path, &meta(3)).expect_err("cannot create in a missing directory");
         assert!(matches!(error, RecordError::Io { .. }), "{error:?}");
         assert!(error.to_string().contains(&path.display().to_string()), "{error}");
@@ -519,9 +461,7 @@ mod tests {
             assert!(matches!(error, RecordError::InvalidFrame { .. }), "{error:?}");
             assert!(error.to_string().contains(&path.display().to_string()), "{error}");
         }
-        recorder
-            .write(&frames(3, 3)[2])
-            .expect("a fitting frame is still accepted");
+        recorder.write(&frames(3, 3)[2]).expect("a fitting frame is still accepted");
         assert_eq!(recorder.finish().expect("finish").messages, 1 + 3 * 2);
         let bytes = std::fs::read(&path).expect("read back");
         assert_eq!(mcap::MessageStream::new(&bytes).expect("an MCAP file").count(), 7);
@@ -531,10 +471,7 @@ mod tests {
     #[test]
     fn invalid_meta_is_refused_before_creating_the_file() {
         let path = temp_path("invalid-meta");
-        let bad = RecordMeta {
-            safety_distance: -1.0,
-            ..meta(3)
-        };
+        let bad = RecordMeta { safety_distance: -1.0, ..meta(3) };
         let error = Recorder::create(&path, &bad).expect_err("refused");
         assert!(matches!(error, RecordError::InvalidMeta { .. }), "{error:?}");
         assert!(!path.exists());
@@ -581,21 +518,11 @@ mod tests {
             let message = message.expect("a valid message");
             *json.entry(message.channel.topic.clone()).or_default() += message.data.len();
         }
-        println!(
-            "10 agents, 1000 frames: {} bytes in the file, {} a frame",
-            stats.bytes,
-            stats.bytes / 1000
-        );
+        println!("10 agents, 1000 frames: {} bytes in the file, {} a frame", stats.bytes, stats.bytes / 1000);
         for (topic, total) in &json {
-            println!(
-                "  {topic}: {} bytes of JSON a message",
-                total / if topic == META_TOPIC { 1 } else { 1000 }
-            );
+            println!("  {topic}: {} bytes of JSON a message", total / if topic == META_TOPIC { 1 } else { 1000 });
         }
-        assert!(
-            stats.bytes / 1000 < 4096,
-            "a 10-agent frame should stay a few kB in the file"
-        );
+        assert!(stats.bytes / 1000 < 4096, "a 10-agent frame should stay a few kB in the file");
         std::fs::remove_file(&ten).expect("remove");
     }
 }

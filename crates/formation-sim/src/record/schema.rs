@@ -130,9 +130,7 @@ pub(crate) mod check {
         if schema["type"] != "object" {
             return Err(format!("{at}: expected \"type\": \"object\""));
         }
-        let props = schema["properties"]
-            .as_object()
-            .ok_or_else(|| format!("{at}: an object needs `properties`"))?;
+        let props = schema["properties"].as_object().ok_or_else(|| format!("{at}: an object needs `properties`"))?;
         for (name, field) in props {
             let path = format!("{at}.{name}");
             if let Some(alternatives) = field["oneOf"].as_array() {
@@ -221,9 +219,8 @@ pub(crate) mod check {
             }
             for (name, field) in object {
                 let path = format!("{at}.{name}");
-                let declared = schema["properties"]
-                    .get(name)
-                    .or_else(|| schema["patternProperties"].get(format!("^{name}$")));
+                let declared =
+                    schema["properties"].get(name).or_else(|| schema["patternProperties"].get(format!("^{name}$")));
                 match declared {
                     Some(field_schema) => validate(field, field_schema, &path)?,
                     None => return Err(format!("{path}: not declared in the schema")),

@@ -50,10 +50,7 @@ impl<'a> SwarmState<'a> {
             velocities: rows(|a| &a.velocity),
             attitudes: rows(|a| &a.attitude),
             commands: rows(|a| &a.command),
-            terms: Terms {
-                agents,
-                names: term_names,
-            },
+            terms: Terms { agents, names: term_names },
             disturbances: rows(|a| &a.disturbance),
             disturbance_estimates: agents.iter().map(|a| a.disturbance_estimate).collect(),
             saturated: agents.iter().map(|a| a.saturated).collect(),
@@ -108,16 +105,10 @@ impl Serialize for TermRows<'_> {
 pub(crate) fn swarm_state_schema(agent_count: usize, term_names: &[String]) -> Value {
     let n = agent_count;
     let flags = |description: &str| array_of_len(boolean(description), n, description);
-    let term_rows: Vec<(&str, Value)> = term_names
-        .iter()
-        .map(|name| (name.as_str(), vec3_rows(n, "this term of each agent")))
-        .collect();
-    let terms = object(
-        "formation.CommandTerms",
-        "The command breakdown of each agent, one key per term",
-        term_rows,
-        vec![],
-    );
+    let term_rows: Vec<(&str, Value)> =
+        term_names.iter().map(|name| (name.as_str(), vec3_rows(n, "this term of each agent"))).collect();
+    let terms =
+        object("formation.CommandTerms", "The command breakdown of each agent, one key per term", term_rows, vec![]);
     object(
         SWARM_STATE,
         "The state, command and flags of every agent at one time; rows in agent order",
@@ -128,10 +119,7 @@ pub(crate) fn swarm_state_schema(agent_count: usize, term_names: &[String]) -> V
             ("barrier_breached", flags("the agent is inside a barrier")),
         ],
         vec![
-            (
-                "positions",
-                vec3_rows(n, "position in the world frame [m]; null where not finite"),
-            ),
+            ("positions", vec3_rows(n, "position in the world frame [m]; null where not finite")),
             ("velocities", vec3_rows(n, "velocity in the world frame [m/s]")),
             ("attitudes", vec3_rows(n, "attitude angles [rad]")),
             ("commands", vec3_rows(n, "the applied command, in the plant's units")),
@@ -183,22 +171,10 @@ mod tests {
         let names = vec!["consensus".to_string(), "anti_windup".to_string()];
         let f = frame();
         let text = serde_json::to_string(&SwarmState::new(&f, &names)).expect("serialisable");
-        assert!(
-            text.starts_with(r#"{"time":0.25,"positions":[[0.0,0.0,0.0],[1.0,2.0,3.0]]"#),
-            "{text}"
-        );
-        assert!(
-            text.contains(r#""terms":{"consensus":[[1.0,1.0,1.0],[1.0,1.0,1.0]],"anti_windup":"#),
-            "{text}"
-        );
-        assert!(
-            text.contains(r#""velocities":[[1.0,0.0,null],[1.0,0.0,null]]"#),
-            "{text}"
-        );
-        assert!(
-            text.contains(r#""disturbance_estimates":[null,[0.0,0.0,-0.9]]"#),
-            "{text}"
-        );
+        assert!(text.starts_with(r#"{"time":0.25,"positions":[[0.0,0.0,0.0],[1.0,2.0,3.0]]"#), "{text}");
+        assert!(text.contains(r#""terms":{"consensus":[[1.0,1.0,1.0],[1.0,1.0,1.0]],"anti_windup":"#), "{text}");
+        assert!(text.contains(r#""velocities":[[1.0,0.0,null],[1.0,0.0,null]]"#), "{text}");
+        assert!(text.contains(r#""disturbance_estimates":[null,[0.0,0.0,-0.9]]"#), "{text}");
         assert!(text.contains(r#""saturated":[false,true]"#), "{text}");
     }
 

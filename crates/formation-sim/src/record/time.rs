@@ -16,10 +16,7 @@ impl Stamp {
     /// The stamp of `nanos` nanoseconds.
     pub(crate) fn from_nanos(nanos: u64) -> Self {
         // the remainder is below 10^9 and so fits a u32
-        Self {
-            sec: nanos / 1_000_000_000,
-            nsec: (nanos % 1_000_000_000) as u32,
-        }
+        Self { sec: nanos / 1_000_000_000, nsec: (nanos % 1_000_000_000) as u32 }
     }
 }
 

@@ -54,7 +54,10 @@ impl AgentConfig {
             (Some(v), None) => {
                 finite3("velocity", &v)?;
                 if self.heading_deg.is_some() || self.path_angle_deg.is_some() {
-                    return Err(ConfigError::new("velocity", "give either `velocity` or `speed` with angles, not both"));
+                    return Err(ConfigError::new(
+                        "velocity",
+                        "give either `velocity` or `speed` with angles, not both",
+                    ));
                 }
             }
             (None, Some(speed)) => {
@@ -73,7 +76,9 @@ impl AgentConfig {
             (Some(_), Some(_)) => {
                 return Err(ConfigError::new("speed", "give either `velocity` or `speed` with angles, not both"));
             }
-            (None, None) => return Err(ConfigError::new("velocity", "missing: give `velocity = [vx, vy, vz]` or `speed`")),
+            (None, None) => {
+                return Err(ConfigError::new("velocity", "missing: give `velocity = [vx, vy, vz]` or `speed`"));
+            }
         }
         Ok(())
     }
@@ -84,7 +89,14 @@ mod tests {
     use super::*;
 
     fn agent() -> AgentConfig {
-        AgentConfig { mass: 205.0, position: [0.0; 3], velocity: None, speed: Some(60.0), heading_deg: Some(90.0), path_angle_deg: None }
+        AgentConfig {
+            mass: 205.0,
+            position: [0.0; 3],
+            velocity: None,
+            speed: Some(60.0),
+            heading_deg: Some(90.0),
+            path_angle_deg: None,
+        }
     }
 
     #[test]
@@ -98,6 +110,9 @@ mod tests {
         assert_eq!(AgentConfig { mass: 0.0, ..agent() }.validate().unwrap_err().path, "mass");
         assert_eq!(AgentConfig { velocity: Some([1.0; 3]), ..agent() }.validate().unwrap_err().path, "speed");
         assert_eq!(AgentConfig { speed: None, heading_deg: None, ..agent() }.validate().unwrap_err().path, "velocity");
-        assert_eq!(AgentConfig { position: [0.0, f64::NAN, 0.0], ..agent() }.validate().unwrap_err().path, "position[1]");
+        assert_eq!(
+            AgentConfig { position: [0.0, f64::NAN, 0.0], ..agent() }.validate().unwrap_err().path,
+            "position[1]"
+        );
     }
 }

@@ -37,7 +37,8 @@ impl Scenario {
     /// Reads and validates the scenario at `path`.
     pub fn from_file(path: impl AsRef<Path>) -> Result<Self, ScenarioError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io { path: path.to_path_buf(), source })?;
+        let text =
+            std::fs::read_to_string(path).map_err(|source| ScenarioError::Io { path: path.to_path_buf(), source })?;
         Self::from_toml(&text, &path.display().to_string())
     }
 
@@ -69,7 +70,13 @@ impl Scenario {
             Err(e) => {
                 let offset = span_of_path(text, &e.path).map_or(0, |s| s.start);
                 let at = location_of(text, offset);
-                Err(ScenarioError::Invalid { file: file.to_string(), key: e.path, line: at.line, column: at.column, message: e.message })
+                Err(ScenarioError::Invalid {
+                    file: file.to_string(),
+                    key: e.path,
+                    line: at.line,
+                    column: at.column,
+                    message: e.message,
+                })
             }
         }
     }

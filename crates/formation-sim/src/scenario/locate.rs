@@ -59,7 +59,9 @@ pub fn span_of_path(text: &str, path: &str) -> Option<Range<usize>> {
     let mut table: Option<&DeTable<'_>> = Some(doc.get_ref());
     for seg in segments(path) {
         let next = match (seg, table, current) {
-            (Segment::Key(k), Some(t), _) => t.iter().find(|(key, _)| key.get_ref().as_ref() == k).map(|(key, v)| (key.span(), v)),
+            (Segment::Key(k), Some(t), _) => {
+                t.iter().find(|(key, _)| key.get_ref().as_ref() == k).map(|(key, v)| (key.span(), v))
+            }
             (Segment::Index(i), _, Some(DeValue::Array(a))) => a.get(i).map(|v| (v.span(), v)),
             _ => None,
         };
@@ -84,7 +86,8 @@ pub fn path_at(text: &str, offset: usize) -> Option<String> {
 fn walk_table(table: &DeTable<'_>, offset: usize, path: &mut String) -> bool {
     for (key, value) in table.iter() {
         let in_key = key.span().contains(&offset);
-        let in_value = value.span().contains(&offset) || matches!(value.get_ref(), DeValue::Table(_) | DeValue::Array(_));
+        let in_value =
+            value.span().contains(&offset) || matches!(value.get_ref(), DeValue::Table(_) | DeValue::Array(_));
         if !(in_key || in_value) {
             continue;
         }
@@ -123,7 +126,8 @@ fn walk_value(value: &DeValue<'_>, offset: usize, path: &mut String) -> bool {
 mod tests {
     use super::*;
 
-    const DOC: &str = "name = \"x\"\n\n[network]\nloss_probability = 2.0\n\n[[agents]]\nmass = 1.0\n\n[[agents]]\nmass = -3.0\n";
+    const DOC: &str =
+        "name = \"x\"\n\n[network]\nloss_probability = 2.0\n\n[[agents]]\nmass = 1.0\n\n[[agents]]\nmass = -3.0\n";
 
     #[test]
     fn offsets_map_to_lines_and_columns() {

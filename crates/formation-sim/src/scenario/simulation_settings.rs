@@ -71,7 +71,10 @@ impl SimulationSettings {
         positive("atol", self.atol)?;
         positive("record_period", self.record_period)?;
         if self.steps() > 100_000_000 {
-            return Err(ConfigError::new("duration", "more than 1e8 control periods: shorten the run or lengthen `control_period`"));
+            return Err(ConfigError::new(
+                "duration",
+                "more than 1e8 control periods: shorten the run or lengthen `control_period`",
+            ));
         }
         Ok(())
     }

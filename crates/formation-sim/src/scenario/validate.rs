@@ -52,7 +52,10 @@ fn check_plant_start(s: &Scenario) -> Result<(), ConfigError> {
             if speed < p.min_speed {
                 return Err(ConfigError::new(
                     format!("agents[{i}].{}", if a.velocity.is_some() { "velocity" } else { "speed" }),
-                    format!("initial speed {speed:.2} m/s is below the plant's `min_speed` {} m/s: the aircraft would stall", p.min_speed),
+                    format!(
+                        "initial speed {speed:.2} m/s is below the plant's `min_speed` {} m/s: the aircraft would stall",
+                        p.min_speed
+                    ),
                 ));
             }
         }

@@ -1,0 +1,38 @@
+//! Shared helpers of the integration tests: load a shipped scenario, change it, run it.
+
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+
+use formation_sim::{RunOptions, Scenario, Simulation, Summary};
+
+/// Path of a shipped scenario.
+pub fn scenario_path(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios").join(format!("{name}.toml"))
+}
+
+/// A shipped scenario, parsed and validated.
+pub fn load(name: &str) -> Scenario {
+    Scenario::from_file(scenario_path(name)).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// Runs `scenario` to its end (logging to `log` when given) and returns its summary.
+pub fn run(scenario: Scenario, log: Option<PathBuf>) -> Summary {
+    let scenario = scenario.validated("", "<test>").unwrap_or_else(|e| panic!("{e}"));
+    let mut sim = Simulation::new(scenario, "<test>", RunOptions { log }).unwrap_or_else(|e| panic!("{e}"));
+    sim.run(&mut |_, _| {}).unwrap_or_else(|e| panic!("{e}"));
+    sim.finish().unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// A fresh temporary folder for one test.
+pub fn temp_dir(tag: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("formation-test-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    dir
+}
+
+/// The measured value of claim `id`.
+pub fn claim(summary: &Summary, id: &str) -> f64 {
+    summary.claims.iter().find(|c| c.id == id).unwrap_or_else(|| panic!("no claim {id}")).measured
+}
