@@ -181,7 +181,7 @@ impl Simulation {
             }
         }
         self.sample_metrics(t);
-        if self.log.is_some() && self.step % self.record_every == 0 {
+        if self.log.is_some() && self.step.is_multiple_of(self.record_every) {
             self.record_frame(t)?;
         }
         self.integrator

@@ -64,7 +64,7 @@ impl DormandPrince {
     ) -> Result<(), IntegrationError> {
         let end = t + dt;
         let mut t = t;
-        if !(self.h > 0.0) || self.h > dt {
+        if self.h.is_nan() || self.h <= 0.0 || self.h > dt {
             self.h = dt;
         }
         let mut steps = 0u64;
@@ -90,9 +90,9 @@ impl DormandPrince {
             // 5th-order solution is the last stage's argument (FSAL)
             self.next.copy_from_slice(&self.stage);
             let mut err = 0.0_f64;
-            for i in 0..x.len() {
-                let e: f64 = (0..7).map(|s| E[s] * self.k[s][i]).sum::<f64>() * h;
-                let scale = self.atol + self.rtol * x[i].abs().max(self.next[i].abs());
+            for (i, (xi, ni)) in x.iter().zip(&self.next).enumerate() {
+                let e: f64 = E.iter().zip(&self.k).map(|(e, k)| e * k[i]).sum::<f64>() * h;
+                let scale = self.atol + self.rtol * xi.abs().max(ni.abs());
                 err = err.max((e / scale).abs());
             }
             if !err.is_finite() {

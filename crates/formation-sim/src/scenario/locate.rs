@@ -16,7 +16,11 @@ pub struct Location {
 /// The line and column of byte `offset` in `text`.
 pub fn location_of(text: &str, offset: usize) -> Location {
     let offset = offset.min(text.len());
-    let before = &text[..text.floor_char_boundary(offset)];
+    let mut offset = offset;
+    while !text.is_char_boundary(offset) {
+        offset -= 1;
+    }
+    let before = &text[..offset];
     let line = before.matches('\n').count() + 1;
     let line_start = before.rfind('\n').map_or(0, |i| i + 1);
     Location { line, column: before[line_start..].chars().count() + 1 }

@@ -22,7 +22,7 @@ impl SensingConfig {
     /// Checks values; paths are relative to `[sensing]`.
     pub fn validate(&self) -> Result<(), ConfigError> {
         match self.range {
-            Some(r) if !(r > 0.0) || r.is_nan() => Err(ConfigError::new("range", format!("must be positive, got {r}"))),
+            Some(r) if r.is_nan() || r <= 0.0 => Err(ConfigError::new("range", format!("must be positive, got {r}"))),
             _ => Ok(()),
         }
     }
