@@ -111,3 +111,31 @@ fn same_seed_gives_byte_identical_log_and_summary() {
     other.simulation.seed = 2;
     assert_ne!(run(other, None).to_json(), runs[0].1, "another seed must give another turbulence");
 }
+
+#[test]
+fn under_f_max_the_barrier_alone_cannot_stop_a_head_on_pair() {
+    // Theorem 2's separation needs unbounded inputs: with F_max = 50 N the pair closes to
+    // about 1 m (measured 1.07 m) at 10 m/s closing speed
+    let s = run(load("p0_head_on"), None);
+    let closest = claim(&s, "P0-C1");
+    eprintln!("head-on, F_max = 50 N: closest approach {closest:.3} m");
+    assert!(closest < SAFETY_DISTANCE, "the bounded barrier held ({closest} m)");
+    assert!(s.metrics.barrier_breached_ticks > 0);
+}
+
+#[test]
+fn unbounded_the_sampled_barrier_catapults_at_100_hz_and_holds_at_2_khz() {
+    // continuous-time barrier, sampled by the controller: at 100 Hz the force held over one
+    // period near the barrier throws a drone away (the run stops as diverged); at 2 kHz the
+    // separation holds
+    let mut scenario = load("p0_head_on");
+    let formation_sim::scenario::ControllerConfig::CollisionFreeFormation(c) = &mut scenario.controller;
+    c.max_force = 1e9;
+    let mut sim = formation_sim::Simulation::new(scenario.clone(), "<test>", Default::default()).unwrap();
+    let err = sim.run(&mut |_, _| {}).expect_err("the 100 Hz unbounded barrier should diverge");
+    assert!(err.to_string().contains("diverged"), "{err}");
+    scenario.simulation.control_period = 0.0005;
+    let s = run(scenario, None);
+    eprintln!("unbounded at 2 kHz: closest approach {:.4} m", claim(&s, "P0-C1"));
+    assert!(claim(&s, "P0-C1") > SAFETY_DISTANCE);
+}

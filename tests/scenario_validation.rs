@@ -28,12 +28,19 @@ fn error_after(from: &str, to: &str) -> (String, usize, usize, String) {
 }
 
 #[test]
-fn the_shipped_scenarios_are_valid() {
-    for name in ["p0_collision_free_formation", "p0_collision_free_formation_turbulence"] {
-        let s = common::load(name);
-        assert_eq!(s.agents.len(), 10, "{name}");
-        assert!(!s.claims.is_empty(), "{name}");
+fn every_shipped_scenario_is_valid_and_checks_claims() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
+    let mut count = 0;
+    for entry in std::fs::read_dir(dir).expect("scenarios/") {
+        let path = entry.expect("entry").path();
+        if path.extension().is_some_and(|e| e == "toml") {
+            let s = Scenario::from_file(&path).unwrap_or_else(|e| panic!("{e}"));
+            assert!(!s.claims.is_empty(), "{} declares no claims", path.display());
+            assert!(!s.description.is_empty(), "{} has no description", path.display());
+            count += 1;
+        }
     }
+    assert!(count >= 3);
 }
 
 #[test]
