@@ -15,7 +15,6 @@ use crate::error::{ParamError, positive};
 use crate::flags::TickFlags;
 use crate::graph::velocity_consensus;
 use crate::math::{Vec3, is_finite3};
-use crate::message::SHARED_LEN;
 use crate::model::OnboardModel;
 use crate::observation::Observation;
 use crate::observer::{Eso, EsoParams};
@@ -289,10 +288,6 @@ impl<T: Real> Controller<T> for CollisionFreeFormation<T> {
         sink("anti_windup", output.anti_windup);
         sink("disturbance_compensation", output.disturbance_compensation);
         sink("deficiency", output.deficiency);
-    }
-
-    fn shared(&self, _own: &OwnState<T>) -> [T; SHARED_LEN] {
-        [T::zero(); SHARED_LEN]
     }
 
     fn disturbance_estimate(&self) -> Option<Vec3<T>> {

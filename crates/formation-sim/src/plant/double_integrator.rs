@@ -3,6 +3,7 @@
 use formation_core::{Actuation, OwnState, Vec3};
 
 use super::AgentModel;
+use super::swarm::{point_mass_derivative, point_mass_state};
 
 /// A point mass driven by an inertial-frame force. It has no aerodynamics, so wind does
 /// not act on it (scenarios give its disturbances as forces).
@@ -33,15 +34,12 @@ impl AgentModel for DoubleIntegrator {
     const NAME: &'static str = "double_integrator";
 
     fn initial_state(&self) -> Vec<f64> {
-        vec![self.position.x, self.position.y, self.position.z, self.velocity.x, self.velocity.y, self.velocity.z]
+        point_mass_state(&self.position, &self.velocity)
     }
 
     fn derivative(&self, x: &[f64], input: &Actuation<f64>, force: Vec3<f64>, _wind: Vec3<f64>, dx: &mut [f64]) {
         let a = (Self::force_of(input) + force) / self.mass;
-        dx[..3].copy_from_slice(&x[3..6]);
-        dx[3] = a.x;
-        dx[4] = a.y;
-        dx[5] = a.z;
+        point_mass_derivative(x, &a, dx);
     }
 
     fn own_state(&self, x: &[f64]) -> OwnState<f64> {

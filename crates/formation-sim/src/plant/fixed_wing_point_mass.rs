@@ -11,6 +11,7 @@ use formation_core::model::{FixedWingParams, wind_axes};
 use formation_core::{Actuation, OwnState, Vec3};
 
 use super::AgentModel;
+use super::swarm::{point_mass_derivative, point_mass_state};
 
 /// One fixed-wing aircraft.
 #[derive(Clone, Debug, PartialEq)]
@@ -54,7 +55,7 @@ impl AgentModel for FixedWingPointMass {
     const NAME: &'static str = "fixed_wing_point_mass";
 
     fn initial_state(&self) -> Vec<f64> {
-        vec![self.position.x, self.position.y, self.position.z, self.velocity.x, self.velocity.y, self.velocity.z]
+        point_mass_state(&self.position, &self.velocity)
     }
 
     fn derivative(&self, x: &[f64], input: &Actuation<f64>, force: Vec3<f64>, wind: Vec3<f64>, dx: &mut [f64]) {
@@ -63,10 +64,7 @@ impl AgentModel for FixedWingPointMass {
         let m = self.airframe.mass;
         let weight = Vec3::new(0.0, 0.0, -m * self.airframe.gravity);
         let a = (self.drag_force(&(v - wind), lift) + weight + input_force + force) / m;
-        dx[..3].copy_from_slice(&x[3..6]);
-        dx[3] = a.x;
-        dx[4] = a.y;
-        dx[5] = a.z;
+        point_mass_derivative(x, &a, dx);
     }
 
     fn own_state(&self, x: &[f64]) -> OwnState<f64> {

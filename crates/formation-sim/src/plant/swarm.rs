@@ -88,3 +88,16 @@ impl<M: AgentModel> Plant for Swarm<M> {
         M::NAME
     }
 }
+
+/// The state `[p, v]` of a point mass.
+pub fn point_mass_state(position: &Vec3<f64>, velocity: &Vec3<f64>) -> Vec<f64> {
+    vec![position.x, position.y, position.z, velocity.x, velocity.y, velocity.z]
+}
+
+/// `d[p, v]/dt = [v, a]` for the point-mass state `x = [p, v]`.
+pub fn point_mass_derivative(x: &[f64], acceleration: &Vec3<f64>, dx: &mut [f64]) {
+    dx[..3].copy_from_slice(&x[3..6]);
+    dx[3] = acceleration.x;
+    dx[4] = acceleration.y;
+    dx[5] = acceleration.z;
+}
