@@ -11,6 +11,13 @@ pub enum Actuation<T: Real> {
     Force(Vec3<T>),
     /// P0: `F = [T, L sin(phi), L cos(phi)]` in the wind-axis frame [N]
     WindAxisForce(Vec3<T>),
+    /// P2, P4: a quadrotor's collective thrust along body z [N] and body torques (roll, pitch, yaw) [N m]
+    ThrustTorque {
+        /// collective thrust [N]
+        thrust: T,
+        /// body torques [N m]
+        torque: Vec3<T>,
+    },
 }
 
 /// The kind of an [`Actuation`], for compatibility checks.
@@ -20,6 +27,8 @@ pub enum ActuationKind {
     Force,
     /// [`Actuation::WindAxisForce`]
     WindAxisForce,
+    /// [`Actuation::ThrustTorque`]
+    ThrustTorque,
 }
 
 impl<T: Real> Actuation<T> {
@@ -28,13 +37,16 @@ impl<T: Real> Actuation<T> {
         match self {
             Actuation::Force(_) => ActuationKind::Force,
             Actuation::WindAxisForce(_) => ActuationKind::WindAxisForce,
+            Actuation::ThrustTorque { .. } => ActuationKind::ThrustTorque,
         }
     }
 
-    /// The command as a 3-vector in its own units (for logging and effort metrics).
+    /// The command as a 3-vector in its own units (for logging and effort metrics);
+    /// for [`Actuation::ThrustTorque`] the torque [N m].
     pub fn as_vec3(&self) -> Vec3<T> {
         match self {
             Actuation::Force(f) | Actuation::WindAxisForce(f) => *f,
+            Actuation::ThrustTorque { torque, .. } => *torque,
         }
     }
 }

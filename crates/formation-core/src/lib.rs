@@ -17,6 +17,9 @@
 //! | `d_i`, `d_hat_i` | unknown force disturbance and its estimate | N |
 //! | `c_ij` | weight of the link `j -> i` | N s/m |
 //! | `T_ij(t)` | communication delay of the link `j -> i` | s |
+//! | `p_hat_i`, `e_i` | P4: reference position and error `p_hat_i - p_i` | m |
+//! | `c_i`, `xi_i`, `Theta_i` | P4: error scaling, synchronisation error, global error | -, m, m |
+//! | `tau` | P4: delay inserted in a control loop | s |
 //!
 //! Parameters are validated once, at construction (`new(params) -> Result<_, ParamError>`);
 //! after that, `tick` only returns values, and a non-finite input gives a bounded
@@ -33,6 +36,7 @@ pub mod control;
 pub mod controller;
 pub mod error;
 pub mod flags;
+pub mod formation;
 pub mod graph;
 pub mod math;
 pub mod message;
@@ -42,6 +46,7 @@ pub mod observer;
 pub mod potential;
 pub mod real;
 pub mod saturation;
+pub mod signal;
 pub mod state;
 
 pub use actuation::Actuation;

@@ -1,7 +1,7 @@
 //! The on-board controllers as the simulator drives them: one object per drone, built
 //! from the scenario, behind one object-safe interface over `formation_core::Controller`.
 
-use formation_core::control::{CollisionFreeFormation, CollisionFreeFormationParams};
+use formation_core::control::{CascadePid, CollisionFreeFormation, CollisionFreeFormationParams, DelaySynchronization};
 use formation_core::model::OnboardModel;
 use formation_core::observer::Eso;
 use formation_core::potential::BarrierPotential;
@@ -9,6 +9,7 @@ use formation_core::saturation::AntiWindup;
 use formation_core::{Actuation, Controller, Observation, OwnState, ParamError, SHARED_LEN, TickFlags, Vec3};
 
 use crate::ConfigError;
+use crate::scenario::quadrotor_control_config::{Airframe, key_of};
 use crate::scenario::{ControllerConfig, OnboardModelChoice, PlantConfig, Scenario};
 
 /// What one tick produced, in the simulator's reusable buffers.
@@ -63,6 +64,12 @@ impl<C: Controller<f64> + Send> AgentController for C {
 pub fn build_controller(s: &Scenario, i: usize) -> Result<Box<dyn AgentController>, ConfigError> {
     let agent = &s.agents[i];
     match &s.controller {
+        ControllerConfig::CollisionFreeFormation(_) if matches!(s.plant, PlantConfig::Quadrotor(_)) => {
+            Err(ConfigError::new(
+                "plant",
+                "`collision_free_formation` commands forces, which `[plant.quadrotor]` cannot realise",
+            ))
+        }
         ControllerConfig::CollisionFreeFormation(c) => {
             let model = match (c.onboard_model, &s.plant) {
                 (OnboardModelChoice::Plant, PlantConfig::FixedWingPointMass(p)) => {
@@ -94,7 +101,63 @@ pub fn build_controller(s: &Scenario, i: usize) -> Result<Box<dyn AgentControlle
             }
             Ok(Box::new(ctrl))
         }
+        ControllerConfig::CascadePid(c) => {
+            let air = quadrotor_airframe(s, i)?;
+            let ctrl = c
+                .params(i, s.agents.len(), air)
+                .and_then(CascadePid::<f64, DELAY_CAPACITY>::new)
+                .map_err(|e| p4_param_error(s, i, e))?;
+            Ok(Box::new(ctrl))
+        }
+        ControllerConfig::DelaySynchronization(c) => {
+            let air = quadrotor_airframe(s, i)?;
+            let ctrl = c
+                .params(i, s.agents.len(), air)
+                .and_then(DelaySynchronization::<f64, DELAY_CAPACITY>::new)
+                .map_err(|e| p4_param_error(s, i, e))?;
+            Ok(Box::new(ctrl))
+        }
     }
+}
+
+/// Capacity of every loop-delay ring of the P4 controllers [control periods].
+pub const DELAY_CAPACITY: usize = 1024;
+
+/// Mass, gravity, thrust limit and period for a thrust-and-torque controller: needs `[plant.quadrotor]`.
+fn quadrotor_airframe(s: &Scenario, i: usize) -> Result<Airframe, ConfigError> {
+    match &s.plant {
+        PlantConfig::Quadrotor(q) => Ok(Airframe {
+            mass: s.agents[i].mass,
+            gravity: q.gravity,
+            max_thrust: q.max_thrust(s.agents[i].mass),
+            period: s.simulation.control_period,
+        }),
+        other => Err(ConfigError::new(
+            "plant",
+            format!(
+                "`{}` commands thrust and torques, which only `[plant.quadrotor]` realises (got `{}`)",
+                s.controller.name(),
+                other.name()
+            ),
+        )),
+    }
+}
+
+/// A P4 controller's parameter error at its scenario key.
+fn p4_param_error(s: &Scenario, i: usize, e: ParamError) -> ConfigError {
+    let key = match e.parameter() {
+        "mass" => format!("agents[{i}].mass"),
+        "gravity" | "max_thrust" => "plant.quadrotor".to_string(),
+        name => format!("{}.{}", s.controller.key(), key_of(name)),
+    };
+    let hint = match e {
+        ParamError::OutOfRange { name: "position_delay" | "attitude_delay", .. } => format!(
+            ": longer than the {DELAY_CAPACITY} control periods of history the controller keeps (period {} s)",
+            s.simulation.control_period
+        ),
+        _ => String::new(),
+    };
+    ConfigError::new(key, format!("{e}{hint} (agent {i})"))
 }
 
 /// A core parameter error as a scenario error at `section.<parameter>`.

@@ -1,9 +1,15 @@
 //! What a run is judged by, computed on the true states every control period.
 
+pub mod delay_sweep;
 pub mod pairwise;
 pub mod run_metrics;
+pub mod step_response;
 pub mod sync_error;
+pub mod tracking;
 
+pub use delay_sweep::{SweepPoint, delay_sweep, first_unstable};
 pub use pairwise::{ClosestPair, closest_pair};
 pub use run_metrics::{RunMetrics, RunMetricsSummary, SeriesPoint};
+pub use step_response::{StepResponse, step_response};
 pub use sync_error::{max_velocity_error, sync_error};
+pub use tracking::{Table4Row, TrackingTrace, record_tracking};

@@ -4,6 +4,7 @@ pub mod any_plant;
 pub mod double_integrator;
 pub mod environment;
 pub mod fixed_wing_point_mass;
+pub mod quadrotor;
 pub mod swarm;
 
 use formation_core::{Actuation, OwnState, Vec3};
@@ -12,6 +13,7 @@ pub use any_plant::AnyPlant;
 pub use double_integrator::DoubleIntegrator;
 pub use environment::{CalmAir, Environment};
 pub use fixed_wing_point_mass::FixedWingPointMass;
+pub use quadrotor::Quadrotor;
 pub use swarm::{AgentModel, Swarm};
 
 /// Why a plant state cannot be integrated further.

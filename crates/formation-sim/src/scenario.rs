@@ -7,6 +7,8 @@ pub mod document;
 pub mod load;
 pub mod locate;
 pub mod plant_config;
+pub mod quadrotor_config;
+pub mod quadrotor_control_config;
 pub mod sensing;
 pub mod simulation_settings;
 pub mod validate;
@@ -16,5 +18,7 @@ pub use controller_config::{CollisionFreeFormationConfig, ControllerConfig, Onbo
 pub use document::Scenario;
 pub use load::ScenarioError;
 pub use plant_config::{DoubleIntegratorConfig, FixedWingConfig, PlantConfig};
+pub use quadrotor_config::QuadrotorConfig;
+pub use quadrotor_control_config::{CascadePidConfig, DelaySynchronizationConfig, ReferenceConfig};
 pub use sensing::SensingConfig;
 pub use simulation_settings::SimulationSettings;

@@ -144,6 +144,11 @@ impl Simulation {
         self.plant.own_state(&self.x, i)
     }
 
+    /// What drone `i`'s controller produced at the last step (actuation, flags, breakdown terms).
+    pub fn tick_record(&self, i: usize) -> &TickRecord {
+        &self.ticks[i]
+    }
+
     /// The metrics accumulated so far.
     pub fn metrics(&self) -> &RunMetrics {
         &self.metrics

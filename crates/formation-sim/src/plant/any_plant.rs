@@ -2,7 +2,7 @@
 
 use formation_core::{Actuation, OwnState, Vec3};
 
-use super::{DoubleIntegrator, Environment, FixedWingPointMass, Plant, PlantFault, Swarm};
+use super::{DoubleIntegrator, Environment, FixedWingPointMass, Plant, PlantFault, Quadrotor, Swarm};
 use crate::scenario::{PlantConfig, Scenario};
 
 /// Every plant the scenarios can name.
@@ -12,6 +12,8 @@ pub enum AnyPlant {
     FixedWing(Swarm<FixedWingPointMass>),
     /// the double integrators of the proofs
     DoubleIntegrator(Swarm<DoubleIntegrator>),
+    /// P2, P4: quadrotor rigid bodies
+    Quadrotor(Swarm<Quadrotor>),
 }
 
 impl AnyPlant {
@@ -41,6 +43,9 @@ impl AnyPlant {
                     })
                     .collect(),
             )),
+            PlantConfig::Quadrotor(c) => {
+                AnyPlant::Quadrotor(Swarm::new(s.agents.iter().map(|a| c.quadrotor(a)).collect()))
+            }
         }
     }
 }
@@ -50,6 +55,7 @@ macro_rules! each {
         match $self {
             AnyPlant::FixedWing($p) => $e,
             AnyPlant::DoubleIntegrator($p) => $e,
+            AnyPlant::Quadrotor($p) => $e,
         }
     };
 }

@@ -23,7 +23,7 @@ impl DoubleIntegrator {
         match input {
             Actuation::Force(f) => *f,
             // a wind-axis force has no frame without the airframe model: refused at validation
-            Actuation::WindAxisForce(_) => Vec3::zeros(),
+            Actuation::WindAxisForce(_) | Actuation::ThrustTorque { .. } => Vec3::zeros(),
         }
     }
 }

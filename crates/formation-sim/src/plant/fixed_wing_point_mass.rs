@@ -45,6 +45,8 @@ impl FixedWingPointMass {
                 None => (Vec3::zeros(), 0.0),
             },
             Actuation::Force(f) => (*f, 0.0),
+            // refused at validation for this plant
+            Actuation::ThrustTorque { .. } => (Vec3::zeros(), 0.0),
         }
     }
 }

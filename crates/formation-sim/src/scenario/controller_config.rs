@@ -12,6 +12,10 @@ use serde::{Deserialize, Serialize};
 pub enum ControllerConfig {
     /// P0: ESO + saturation with anti-windup + barrier potentials + delayed consensus
     CollisionFreeFormation(CollisionFreeFormationConfig),
+    /// P4: dual-loop (position, attitude) cascade PID with loop delays, uncompensated
+    CascadePid(super::quadrotor_control_config::CascadePidConfig),
+    /// P4: synchronisation on delayed errors with delay compensation
+    DelaySynchronization(super::quadrotor_control_config::DelaySynchronizationConfig),
 }
 
 /// Which model the on-board feedback linearisation compensates.
@@ -58,6 +62,8 @@ impl ControllerConfig {
     pub fn name(&self) -> &'static str {
         match self {
             ControllerConfig::CollisionFreeFormation(_) => "collision_free_formation",
+            ControllerConfig::CascadePid(_) => "cascade_pid",
+            ControllerConfig::DelaySynchronization(_) => "delay_synchronization",
         }
     }
 
@@ -70,6 +76,7 @@ impl ControllerConfig {
     pub fn safety_distance(&self) -> Option<f64> {
         match self {
             ControllerConfig::CollisionFreeFormation(c) => Some(c.barrier.safety_distance),
+            ControllerConfig::CascadePid(_) | ControllerConfig::DelaySynchronization(_) => None,
         }
     }
 
@@ -77,6 +84,7 @@ impl ControllerConfig {
     pub fn needs_strong_connectivity(&self) -> bool {
         match self {
             ControllerConfig::CollisionFreeFormation(_) => true,
+            ControllerConfig::CascadePid(_) | ControllerConfig::DelaySynchronization(_) => false,
         }
     }
 }

@@ -14,6 +14,8 @@ pub enum PlantConfig {
     FixedWingPointMass(FixedWingConfig),
     /// `m v' = F + d`, the model of the papers' proofs (input: inertial force)
     DoubleIntegrator(DoubleIntegratorConfig),
+    /// P2, P4: quadrotor rigid body (input: thrust and body torques)
+    Quadrotor(super::quadrotor_config::QuadrotorConfig),
 }
 
 /// Airframe shared by all fixed-wing agents (their masses are per agent).
@@ -97,6 +99,7 @@ impl PlantConfig {
                 Ok(())
             }
             PlantConfig::DoubleIntegrator(c) => positive("double_integrator.max_speed", c.max_speed),
+            PlantConfig::Quadrotor(c) => c.validate().map_err(|e| e.within("quadrotor")),
         }
     }
 
@@ -105,6 +108,7 @@ impl PlantConfig {
         match self {
             PlantConfig::FixedWingPointMass(_) => "fixed_wing_point_mass",
             PlantConfig::DoubleIntegrator(_) => "double_integrator",
+            PlantConfig::Quadrotor(_) => "quadrotor",
         }
     }
 }

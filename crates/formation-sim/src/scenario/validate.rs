@@ -27,10 +27,14 @@ pub fn validate(s: &Scenario) -> Result<(), ConfigError> {
     check_initial_separation(s)?;
     s.network.validate(s.agents.len(), s.simulation.duration).map_err(|e| e.within("network"))?;
     s.disturbance.validate(s.agents.len()).map_err(|e| e.within("disturbance"))?;
-    if matches!(s.plant, PlantConfig::DoubleIntegrator(_)) && !is_calm(&s.disturbance.wind) {
+    if matches!(s.plant, PlantConfig::DoubleIntegrator(_) | PlantConfig::Quadrotor(_)) && !is_calm(&s.disturbance.wind)
+    {
         return Err(ConfigError::new(
             "disturbance.wind",
-            "the double integrator has no aerodynamics, so wind cannot act on it: give the disturbance as `forces`",
+            format!(
+                "the {} has no aerodynamics, so wind cannot act on it: give the disturbance as `forces`",
+                s.plant.name().replace('_', " ")
+            ),
         ));
     }
     for i in 0..s.agents.len() {
