@@ -89,6 +89,9 @@ fn three_drones_stay_synchronised_in_speed_yaw_and_pitch_for_500_s() {
     eprintln!("whole run: speed {s0:.2} m/s, yaw {:.2} deg, pitch {:.2} deg", c0.to_degrees(), p0.to_degrees());
     assert!(speed < 1.0 && course.to_degrees() < 2.0 && path.to_degrees() < 2.0);
     assert!(t.sync_mse(60.0) < 0.1);
+    let summary = common::run(load("p4_delay_synchronization"), None);
+    eprintln!("P4-C3: max mu(t) after 60 s = {:.2e} m^2/s^2", common::claim(&summary, "P4-C3"));
+    assert!(summary.claims.iter().all(|c| c.pass));
 }
 
 #[test]
@@ -103,6 +106,8 @@ fn the_super_ellipse_changes_shape_while_flying() {
     eprintln!("final spans x {span_x:.2} m (2a = 80), y {span_y:.2} m (2b = 20), centre {centre:?}");
     assert!((span_x - 80.0).abs() < 1.0 && (span_y - 20.0).abs() < 1.0);
     assert!(late < 0.05);
+    let summary = common::run(load("p4_super_ellipse_reshape"), None);
+    assert!(common::claim(&summary, "P4-S1") < 1e-4);
 }
 
 #[test]

@@ -44,6 +44,20 @@ enum Command {
         /// the scenario file (TOML)
         file: PathBuf,
     },
+    /// P4: run a scenario once per loop delay and report where its controller stops settling.
+    Sweep {
+        /// the scenario file (TOML); its controller must have a `position_delay`
+        file: PathBuf,
+        /// delays `start:stop:step` [s]
+        #[arg(long, default_value = "0:1:0.05")]
+        delay: String,
+        /// a run is stable when its largest position error over the last quarter stays below this [m]
+        #[arg(long, default_value_t = 0.2)]
+        tolerance: f64,
+        /// output folder for `sweep.json` [default: out/<scenario name>]
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// List the shipped scenarios.
     List {
         /// folder to list [default: ./scenarios, else the shipped ones]
@@ -79,8 +93,48 @@ fn run_cli(cli: Cli) -> Result<ExitCode> {
             );
             Ok(ExitCode::SUCCESS)
         }
+        Command::Sweep { file, delay, tolerance, out } => sweep(&file, &delay, tolerance, out),
         Command::List { dir } => list(dir),
     }
+}
+
+/// `start:stop:step` [s] as the list of delays it spans (stop included).
+fn parse_range(text: &str) -> Result<Vec<f64>> {
+    let parts: Vec<f64> = text
+        .split(':')
+        .map(|p| p.trim().parse::<f64>().with_context(|| format!("`--delay {text}`: `{p}` is not a number")))
+        .collect::<Result<_>>()?;
+    let [start, stop, step] = parts[..] else { bail!("`--delay {text}`: expected start:stop:step") };
+    if !(start >= 0.0 && stop >= start && step > 0.0 && step.is_finite() && stop.is_finite()) {
+        bail!("`--delay {text}`: need 0 <= start <= stop and step > 0");
+    }
+    let count = ((stop - start) / step + 1e-9).floor() as usize;
+    if count > 10_000 {
+        bail!("`--delay {text}`: more than 10000 runs");
+    }
+    Ok((0..=count).map(|k| start + k as f64 * step).collect())
+}
+
+fn sweep(file: &Path, delay: &str, tolerance: f64, out: Option<PathBuf>) -> Result<ExitCode> {
+    let delays = parse_range(delay)?;
+    let scenario = load(file, None, None)?;
+    let out = out.unwrap_or_else(|| PathBuf::from("out").join(&scenario.name));
+    let points = formation_sim::metrics::delay_sweep(&scenario, &delays, tolerance)?;
+    println!("{} ({}): loop delay sweep, stable = late |e| < {tolerance} m", scenario.name, scenario.controller.name());
+    println!("  delay [s]  stable  late |e| [m]  position MSE [m^2]");
+    for p in &points {
+        println!("  {:>9.3}  {:>6}  {:>12.4}  {:>18.4}", p.delay, p.stable, p.late_error, p.position_mse);
+    }
+    match formation_sim::metrics::first_unstable(&points) {
+        Some(d) => println!("  first delay that does not settle: {d:.3} s"),
+        None => println!("  settles at every delay swept"),
+    }
+    std::fs::create_dir_all(&out).with_context(|| format!("{}: cannot create the output folder", out.display()))?;
+    let path = out.join("sweep.json");
+    std::fs::write(&path, serde_json::to_string_pretty(&points)?)
+        .with_context(|| format!("{}: cannot write", path.display()))?;
+    println!("  sweep: {}", path.display());
+    Ok(ExitCode::SUCCESS)
 }
 
 /// Loads `file`, applies the command-line overrides, validates.
@@ -209,4 +263,19 @@ fn list(dir: Option<PathBuf>) -> Result<ExitCode> {
         }
     }
     Ok(ExitCode::SUCCESS)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn delay_ranges_include_their_end_and_refuse_nonsense() {
+        let d = parse_range("0:1:0.25").unwrap();
+        assert_eq!(d, [0.0, 0.25, 0.5, 0.75, 1.0]);
+        assert_eq!(parse_range("0:1:0.05").unwrap().len(), 21);
+        assert!(parse_range("1:0:0.1").is_err());
+        assert!(parse_range("0:1").is_err());
+        assert!(parse_range("0:x:0.1").is_err());
+    }
 }
