@@ -378,6 +378,85 @@ mod tests {
         assert!(cmd.feedback.x < 0.0 && cmd.shared_is_own_error(&c));
     }
 
+    #[test]
+    fn the_predictor_carries_the_delayed_state_across_tau() {
+        // cruising at 10 m/s along x on a reference that moves with it: with the 0.5 s delay
+        // the measurement is 5 m behind; predicted, the error is zero. The gains are zero so
+        // that nothing is commanded (this fake drone does not respond to commands).
+        let mut p = params(0.5);
+        p.reference.speed = Schedule::constant(10.0);
+        (p.lambda1, p.lambda2, p.lambda3) = (Vec3::zeros(), Vec3::zeros(), Vec3::zeros());
+        p.previous = None;
+        p.next = None;
+        let mut c = DelaySynchronization::<f64, 512>::new(p).unwrap();
+        let mut cmd = None;
+        for k in 0..400 {
+            let t = k as f64 * 0.002;
+            let own = OwnState::new(Vec3::new(10.0 * t, 0.0, 0.0), Vec3::new(10.0, 0.0, 0.0));
+            cmd = Some(c.tick(&Observation::alone(t, own), 0.002));
+        }
+        let cmd = cmd.unwrap();
+        assert!(cmd.theta.norm() < 1e-9, "Theta = {}", cmd.theta);
+        assert!(cmd.acceleration.norm() < 1e-9);
+        let mut q = p;
+        q.predict = false;
+        let mut c = DelaySynchronization::<f32, 512>::new(params_f32(q)).unwrap();
+        let mut last = None;
+        for k in 0..400 {
+            let t = k as f32 * 0.002;
+            let own = OwnState::new(Vec3::new(10.0 * t, 0.0, 0.0), Vec3::new(10.0, 0.0, 0.0));
+            last = Some(c.tick(&Observation::alone(t, own), 0.002));
+        }
+        // without prediction the delayed state looks 5 m behind
+        assert!((last.unwrap().theta.x - 5.0).abs() < 1e-3, "{}", last.unwrap().theta.x);
+    }
+
+    fn params_f32(p: DelaySynchronizationParams<f64>) -> DelaySynchronizationParams<f32> {
+        let r = |s: &Schedule<f64>| {
+            let f: std::vec::Vec<[f32; 2]> = s.frames().iter().map(|f| [f[0] as f32, f[1] as f32]).collect();
+            Schedule::new("s", &f).unwrap()
+        };
+        let v = |v: Vec3<f64>| v.map(|x| x as f32);
+        let pid = |q: crate::control::PidParams<f64>| crate::control::PidParams {
+            kp: v(q.kp),
+            ki: v(q.ki),
+            kd: v(q.kd),
+            integral_limit: v(q.integral_limit),
+            derivative_filter: q.derivative_filter as f32,
+            output_limit: v(q.output_limit),
+        };
+        DelaySynchronizationParams {
+            reference: FormationReferenceParams {
+                centre: v(p.reference.centre),
+                speed: r(&p.reference.speed),
+                heading: r(&p.reference.heading),
+                path_angle: r(&p.reference.path_angle),
+                shape: None,
+            },
+            mass: p.mass as f32,
+            gravity: p.gravity as f32,
+            lambda1: v(p.lambda1),
+            lambda2: v(p.lambda2),
+            lambda3: v(p.lambda3),
+            chi: p.chi as f32,
+            sync_integral_limit: p.sync_integral_limit as f32,
+            sync_window: p.sync_window as f32,
+            derivative_filter: p.derivative_filter as f32,
+            previous: p.previous,
+            next: p.next,
+            attitude: AttitudeLoopParams {
+                angle_gain: v(p.attitude.angle_gain),
+                rate: pid(p.attitude.rate),
+                delay: p.attitude.delay as f32,
+            },
+            position_delay: p.position_delay as f32,
+            predict: p.predict,
+            period: p.period as f32,
+            max_tilt: p.max_tilt as f32,
+            max_thrust: p.max_thrust as f32,
+        }
+    }
+
     impl DelaySyncCommand<f64> {
         fn shared_is_own_error(&self, c: &DelaySynchronization<f64, 512>) -> bool {
             c.shared(&OwnState::new(Vec3::zeros(), Vec3::zeros()))[..3] == *self.delayed_error.as_slice()

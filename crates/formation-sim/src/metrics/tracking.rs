@@ -177,3 +177,33 @@ impl TrackingTrace {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn two_drones() -> TrackingTrace {
+        // drone 0 is 1 m short along x throughout, drone 1 on its reference
+        let time = vec![0.0, 1.0, 2.0];
+        let reference = vec![vec![Vec3::new(1.0, 0.0, 0.0); 3], vec![Vec3::zeros(); 3]];
+        let position = vec![vec![Vec3::zeros(); 3], vec![Vec3::zeros(); 3]];
+        let velocity = vec![vec![Vec3::new(10.0, 0.0, 0.0); 3], vec![Vec3::new(0.0, 10.0, 0.0); 3]];
+        TrackingTrace { time, position, velocity, reference, diverged: None }
+    }
+
+    #[test]
+    fn position_and_sync_mse_follow_their_definitions() {
+        let t = two_drones();
+        assert_eq!(t.position_mse(0.0), 0.5); // (1 + 0) / 2
+        assert_eq!(t.sync_mse(0.0), 1.0); // |e_0 - e_1|^2, one pair
+        assert_eq!(t.sync_mse(5.0), 0.0); // an empty window measures nothing
+    }
+
+    #[test]
+    fn spread_compares_speed_course_and_path_angle() {
+        let [speed, course, path] = two_drones().max_spread(0.0);
+        assert_eq!(speed, 0.0);
+        assert!((course - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
+        assert_eq!(path, 0.0);
+    }
+}
