@@ -38,6 +38,17 @@ enum Command {
         /// do not write the MCAP log
         #[arg(long)]
         no_log: bool,
+        /// also write `report.html`: the claims and the run's figures on one page
+        #[arg(long, conflicts_with = "no_log")]
+        report: bool,
+    },
+    /// Write the HTML report of a recorded run (`summary.json` beside the log is used when present).
+    Report {
+        /// the recorded run (`run.mcap`)
+        log: PathBuf,
+        /// the page to write [default: report.html beside the log]
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
     /// Validate a scenario without running it.
     Check {
@@ -64,7 +75,15 @@ fn main() -> ExitCode {
 
 fn run_cli(cli: Cli) -> Result<ExitCode> {
     match cli.command {
-        Command::Run { file, out, seed, duration, strict, no_log } => run(&file, out, seed, duration, strict, no_log),
+        Command::Run { file, out, seed, duration, strict, no_log, report } => {
+            run(&file, out, seed, duration, RunFlags { strict, no_log, report })
+        }
+        Command::Report { log, out } => {
+            let out = out.unwrap_or_else(|| log.with_file_name("report.html"));
+            formation_sim::report::write_report(&log, &out)?;
+            println!("report: {}", out.display());
+            Ok(ExitCode::SUCCESS)
+        }
         Command::Check { file } => {
             let s = Scenario::from_file(&file)?;
             println!(
@@ -98,14 +117,21 @@ fn load(file: &Path, seed: Option<u64>, duration: Option<f64>) -> Result<Scenari
     Ok(s.validated(&text, &name)?)
 }
 
+/// The switches of `formation run`.
+struct RunFlags {
+    strict: bool,
+    no_log: bool,
+    report: bool,
+}
+
 fn run(
     file: &Path,
     out: Option<PathBuf>,
     seed: Option<u64>,
     duration: Option<f64>,
-    strict: bool,
-    no_log: bool,
+    flags: RunFlags,
 ) -> Result<ExitCode> {
+    let RunFlags { strict, no_log, report } = flags;
     let scenario = load(file, seed, duration)?;
     let out = out.unwrap_or_else(|| PathBuf::from("out").join(&scenario.name));
     std::fs::create_dir_all(&out).with_context(|| format!("{}: cannot create the output folder", out.display()))?;
@@ -141,6 +167,11 @@ fn run(
     let summary = sim.finish()?;
     write_summary(&out, &summary)?;
     print_report(&summary, &out, log.as_deref(), wall);
+    if let (true, Some(log)) = (report, log.as_deref()) {
+        let page = out.join("report.html");
+        formation_sim::report::write_report(log, &page)?;
+        println!("  report:  {}", page.display());
+    }
     if strict && summary.claims_failed > 0 {
         eprintln!("error: {} of {} claims failed (--strict)", summary.claims_failed, summary.claims.len());
         return Ok(ExitCode::from(2));

@@ -14,6 +14,7 @@ pub mod metrics;
 pub mod network;
 pub mod plant;
 pub mod record;
+pub mod report;
 pub mod rng;
 pub mod scenario;
 pub mod simulation;

@@ -269,6 +269,7 @@ impl Simulation {
                 agent_count: self.controllers.len(),
                 safety_distance: self.scenario.controller.safety_distance().unwrap_or(0.0),
                 controller: self.scenario.controller.name().to_string(),
+                command_limit: self.scenario.controller.command_limit().unwrap_or(0.0),
                 plant: self.plant.name().to_string(),
                 term_names: self
                     .ticks
@@ -286,6 +287,7 @@ impl Simulation {
                     velocity: self.own[i].velocity.into(),
                     attitude: self.own[i].attitude.into(),
                     command: self.inputs[i].as_vec3().into(),
+                    effort: tick.effort,
                     terms: tick.terms.clone(),
                     disturbance: self.truths[i].into(),
                     disturbance_estimate: self.estimates[i].map(Into::into),

@@ -467,6 +467,7 @@ mod tests {
             velocity,
             attitude: [0.0; 3],
             command: [0.0; 3],
+            effort: 0.0,
             terms: vec![],
             disturbance: [0.0; 3],
             disturbance_estimate: None,

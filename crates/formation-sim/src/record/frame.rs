@@ -11,6 +11,8 @@ pub struct AgentFrame {
     pub attitude: [f64; 3],
     /// the applied command, in the plant's own units
     pub command: [f64; 3],
+    /// control effort of the tick, in the controller's measure (P0: manoeuvring force beyond trim [N])
+    pub effort: f64,
     /// the command's breakdown, in the order of [`RecordMeta::term_names`](super::RecordMeta::term_names)
     pub terms: Vec<[f64; 3]>,
     /// the true disturbance force [N]

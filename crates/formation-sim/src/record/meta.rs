@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 use serde::Serialize;
 use serde_json::{Value, json};
 
-use super::schema::{array, integer, object, string};
+use super::schema::{array, integer, number, object, string};
 
 /// Schema name of the `/meta` channel.
 pub const META: &str = "formation.Meta";
@@ -30,6 +30,8 @@ pub struct RecordMeta {
     pub safety_distance: f64,
     /// controller name
     pub controller: String,
+    /// bound on the control effort (P0: `F_max` [N]), 0 when the controller has none
+    pub command_limit: f64,
     /// plant name
     pub plant: String,
     /// names of the command breakdown terms, in the order of every [`AgentFrame::terms`](super::AgentFrame::terms); distinct
@@ -41,6 +43,9 @@ impl RecordMeta {
     pub(crate) fn problem(&self) -> Option<String> {
         if !(self.safety_distance.is_finite() && self.safety_distance >= 0.0) {
             return Some(format!("safety_distance must be finite and non-negative, got {}", self.safety_distance));
+        }
+        if !(self.command_limit.is_finite() && self.command_limit >= 0.0) {
+            return Some(format!("command_limit must be finite and non-negative, got {}", self.command_limit));
         }
         if self.agent_count == 0 {
             return Some("agent_count must be at least 1".to_string());
@@ -63,6 +68,7 @@ impl RecordMeta {
             ("agent_count", self.agent_count.to_string()),
             ("safety_distance", self.safety_distance.to_string()),
             ("controller", self.controller.clone()),
+            ("command_limit", self.command_limit.to_string()),
             ("plant", self.plant.clone()),
             ("term_names", term_names),
         ]
@@ -86,6 +92,7 @@ pub(crate) fn meta_schema() -> Value {
             ("agent_count", integer("number of agents")),
             ("safety_distance", safety_distance),
             ("controller", string("controller name")),
+            ("command_limit", number("bound on the control effort; 0 when the controller has none")),
             ("plant", string("plant name")),
             ("term_names", array(string("term name"), "command breakdown terms, in order")),
         ],
@@ -106,6 +113,7 @@ mod tests {
             agent_count: 3,
             safety_distance: 8.0,
             controller: "collision_free_formation".into(),
+            command_limit: 50.0,
             plant: "fixed_wing".into(),
             term_names: vec!["consensus".into(), "repulsion".into()],
         }
@@ -122,7 +130,7 @@ mod tests {
     #[test]
     fn metadata_record_holds_every_field_as_text() {
         let m = meta().metadata();
-        assert_eq!(m.len(), 8);
+        assert_eq!(m.len(), 9);
         assert_eq!(m["seed"], "7");
         assert_eq!(m["safety_distance"], "8");
         assert_eq!(m["term_names"], r#"["consensus","repulsion"]"#);

@@ -6,6 +6,7 @@
 //! ```json
 //! { "time": 1.5,
 //!   "positions": [[x, y, z], ...], "velocities": [...], "attitudes": [...], "commands": [...],
+//!   "efforts": [e, ...],
 //!   "terms": { "<term name>": [[x, y, z], ...], ... },
 //!   "disturbances": [[...], ...], "disturbance_estimates": [[...] or null, ...],
 //!   "saturated": [false, ...], "non_finite_input": [false, ...], "barrier_breached": [false, ...] }
@@ -31,6 +32,7 @@ pub(crate) struct SwarmState<'a> {
     velocities: Rows<'a>,
     attitudes: Rows<'a>,
     commands: Rows<'a>,
+    efforts: Vec<f64>,
     terms: Terms<'a>,
     disturbances: Rows<'a>,
     disturbance_estimates: Vec<Option<[f64; 3]>>,
@@ -50,6 +52,7 @@ impl<'a> SwarmState<'a> {
             velocities: rows(|a| &a.velocity),
             attitudes: rows(|a| &a.attitude),
             commands: rows(|a| &a.command),
+            efforts: agents.iter().map(|a| a.effort).collect(),
             terms: Terms { agents, names: term_names },
             disturbances: rows(|a| &a.disturbance),
             disturbance_estimates: agents.iter().map(|a| a.disturbance_estimate).collect(),
@@ -114,6 +117,14 @@ pub(crate) fn swarm_state_schema(agent_count: usize, term_names: &[String]) -> V
         "The state, command and flags of every agent at one time; rows in agent order",
         vec![
             ("time", number("simulation time [s]")),
+            (
+                "efforts",
+                array_of_len(
+                    number("control effort"),
+                    n,
+                    "control effort of each agent, in the controller's measure (P0: manoeuvring force [N])",
+                ),
+            ),
             ("saturated", flags("the command hit its saturation limit")),
             ("non_finite_input", flags("the controller received a non-finite input")),
             ("barrier_breached", flags("the agent is inside a barrier")),
@@ -145,6 +156,7 @@ mod tests {
             velocity: [1.0, 0.0, f64::NAN],
             attitude: [0.0, 0.1, 0.2],
             command: [4.0, 5.0, 6.0],
+            effort: 2.5,
             terms: vec![[1.0, 1.0, 1.0], [i, -i, 0.5]],
             disturbance: [0.0, 0.0, -1.0],
             disturbance_estimate: if i > 0.0 { Some([0.0, 0.0, -0.9]) } else { None },

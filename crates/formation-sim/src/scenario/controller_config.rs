@@ -73,6 +73,13 @@ impl ControllerConfig {
         }
     }
 
+    /// The bound on the controller's effort (`Controller::effort`), if it has one.
+    pub fn command_limit(&self) -> Option<f64> {
+        match self {
+            ControllerConfig::CollisionFreeFormation(c) => Some(c.max_force),
+        }
+    }
+
     /// Whether the controller's guarantees need a strongly connected graph.
     pub fn needs_strong_connectivity(&self) -> bool {
         match self {

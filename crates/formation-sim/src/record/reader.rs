@@ -1,0 +1,156 @@
+//! Reading a recorded run back: the `/meta`, `/swarm/state` and `/metrics` channels of an
+//! MCAP file into arrays (time-major), for reports and for Python.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use serde::Deserialize;
+
+use super::recorder::{META_TOPIC, METRICS_TOPIC, SWARM_STATE_TOPIC};
+
+/// A log that cannot be read back.
+#[derive(Debug, thiserror::Error)]
+#[error("cannot read the recording `{}`: {reason}", path.display())]
+pub struct ReadError {
+    /// the file
+    pub path: PathBuf,
+    /// why
+    pub reason: String,
+}
+
+/// What a recording is of (the `/meta` message).
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+pub struct LogMeta {
+    /// scenario name
+    pub scenario: String,
+    /// scenario file
+    pub source: String,
+    /// seed
+    pub seed: u64,
+    /// number of agents
+    pub agent_count: usize,
+    /// safety distance [m] (0 when none)
+    pub safety_distance: f64,
+    /// controller name
+    pub controller: String,
+    /// bound on the control effort (0 when none)
+    #[serde(default)]
+    pub command_limit: f64,
+    /// plant name
+    pub plant: String,
+    /// names of the command terms
+    pub term_names: Vec<String>,
+}
+
+/// One `/metrics` message.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+pub struct MetricsRow {
+    /// time [s]
+    pub time: f64,
+    /// closest-pair distance [m] (NaN when not recorded)
+    #[serde(default = "nan")]
+    pub min_distance: f64,
+    /// `mu(t)` [m^2/s^2]
+    #[serde(default = "nan")]
+    pub sync_error: f64,
+    /// communication links
+    #[serde(default)]
+    pub link_count: usize,
+}
+
+fn nan() -> f64 {
+    f64::NAN
+}
+
+#[derive(Deserialize)]
+struct StateMessage {
+    time: f64,
+    positions: Vec<[Option<f64>; 3]>,
+    velocities: Vec<[Option<f64>; 3]>,
+    commands: Vec<[Option<f64>; 3]>,
+    #[serde(default)]
+    efforts: Vec<Option<f64>>,
+    terms: BTreeMap<String, Vec<[Option<f64>; 3]>>,
+    disturbances: Vec<[Option<f64>; 3]>,
+    disturbance_estimates: Vec<Option<[Option<f64>; 3]>>,
+    saturated: Vec<bool>,
+}
+
+/// Rows of `[x, y, z]`, one per agent, one row set per frame.
+pub type Rows = Vec<Vec<[f64; 3]>>;
+
+/// A recorded run, time-major: `positions[k][i]` is agent `i` at `times[k]`; `null`s read as NaN.
+#[derive(Clone, Debug, Default)]
+pub struct RunLog {
+    /// what was recorded
+    pub meta: Option<LogMeta>,
+    /// frame times [s]
+    pub times: Vec<f64>,
+    /// positions [m]
+    pub positions: Rows,
+    /// velocities [m/s]
+    pub velocities: Rows,
+    /// applied commands (plant units)
+    pub commands: Rows,
+    /// control effort per agent (controller measure)
+    pub efforts: Vec<Vec<f64>>,
+    /// command breakdown, by term name
+    pub terms: BTreeMap<String, Rows>,
+    /// true disturbance forces [N]
+    pub disturbances: Rows,
+    /// observer estimates [N] (NaN without an observer)
+    pub estimates: Rows,
+    /// saturation flags
+    pub saturated: Vec<Vec<bool>>,
+    /// the `/metrics` messages
+    pub metrics: Vec<MetricsRow>,
+}
+
+fn row(v: &[Option<f64>; 3]) -> [f64; 3] {
+    v.map(|x| x.unwrap_or(f64::NAN))
+}
+
+impl RunLog {
+    /// Number of agents (from the first frame, else the metadata).
+    pub fn agent_count(&self) -> usize {
+        self.positions.first().map_or_else(|| self.meta.as_ref().map_or(0, |m| m.agent_count), Vec::len)
+    }
+
+    /// Reads `path`.
+    pub fn read(path: &Path) -> Result<Self, ReadError> {
+        let fail = |reason: String| ReadError { path: path.to_path_buf(), reason };
+        let bytes = std::fs::read(path).map_err(|e| fail(e.to_string()))?;
+        let stream = mcap::MessageStream::new(&bytes).map_err(|e| fail(format!("not an MCAP file: {e}")))?;
+        let mut log = RunLog::default();
+        for message in stream {
+            let message = message.map_err(|e| fail(format!("damaged MCAP file: {e}")))?;
+            let topic = message.channel.topic.as_str();
+            let parse_error =
+                |e: serde_json::Error| fail(format!("a `{topic}` message is not what the recorder writes: {e}"));
+            match topic {
+                META_TOPIC => log.meta = Some(serde_json::from_slice(&message.data).map_err(parse_error)?),
+                METRICS_TOPIC => log.metrics.push(serde_json::from_slice(&message.data).map_err(parse_error)?),
+                SWARM_STATE_TOPIC => {
+                    let s: StateMessage = serde_json::from_slice(&message.data).map_err(parse_error)?;
+                    log.times.push(s.time);
+                    log.positions.push(s.positions.iter().map(row).collect());
+                    log.velocities.push(s.velocities.iter().map(row).collect());
+                    log.commands.push(s.commands.iter().map(row).collect());
+                    log.efforts.push(s.efforts.iter().map(|e| e.unwrap_or(f64::NAN)).collect());
+                    for (name, rows) in &s.terms {
+                        log.terms.entry(name.clone()).or_default().push(rows.iter().map(row).collect());
+                    }
+                    log.disturbances.push(s.disturbances.iter().map(row).collect());
+                    log.estimates
+                        .push(s.disturbance_estimates.iter().map(|e| e.as_ref().map_or([f64::NAN; 3], row)).collect());
+                    log.saturated.push(s.saturated);
+                }
+                _ => {}
+            }
+        }
+        if log.times.is_empty() {
+            return Err(fail("no `/swarm/state` message: nothing was recorded".into()));
+        }
+        Ok(log)
+    }
+}

@@ -1,0 +1,64 @@
+//! Reports: one self-contained HTML page per run (inline SVG, no scripts, no network),
+//! with the claims table first and the run's figures after it.
+
+pub mod figures;
+pub mod page;
+pub mod svg_chart;
+
+use std::path::{Path, PathBuf};
+
+use crate::record::{ReadError, RunLog};
+
+/// A report that cannot be written.
+#[derive(Debug, thiserror::Error)]
+pub enum ReportError {
+    /// the log could not be read
+    #[error(transparent)]
+    Log(#[from] ReadError),
+    /// the summary next to the log is not JSON
+    #[error("`{}` is not a run summary: {reason}", path.display())]
+    Summary {
+        /// the file
+        path: PathBuf,
+        /// why
+        reason: String,
+    },
+    /// the page could not be written
+    #[error("cannot write the report `{}`: {source}", path.display())]
+    Io {
+        /// the file
+        path: PathBuf,
+        /// why
+        source: std::io::Error,
+    },
+}
+
+/// The HTML report of the run recorded in `log`, with the claims of `summary` when given.
+pub fn render(log: &RunLog, summary: Option<&serde_json::Value>) -> String {
+    let (title, subtitle) = match &log.meta {
+        Some(m) => (
+            format!("{} — seed {}", m.scenario, m.seed),
+            format!(
+                "{} drones, controller `{}`, plant `{}`, scenario file {}",
+                m.agent_count, m.controller, m.plant, m.source
+            ),
+        ),
+        None => ("formation run".to_string(), String::new()),
+    };
+    page::page(&title, &subtitle, summary, &figures::run_figures(log))
+}
+
+/// Reads `log_path` (and `summary.json` beside it, if present) and writes the page to `out`.
+pub fn write_report(log_path: &Path, out: &Path) -> Result<(), ReportError> {
+    let log = RunLog::read(log_path)?;
+    let summary_path = log_path.with_file_name("summary.json");
+    let summary = match std::fs::read_to_string(&summary_path) {
+        Ok(text) => Some(
+            serde_json::from_str(&text)
+                .map_err(|e| ReportError::Summary { path: summary_path.clone(), reason: e.to_string() })?,
+        ),
+        Err(_) => None,
+    };
+    let html = render(&log, summary.as_ref());
+    std::fs::write(out, html).map_err(|source| ReportError::Io { path: out.to_path_buf(), source })
+}

@@ -1,0 +1,54 @@
+//! The self-contained HTML page: claims table first, then every figure as inline SVG.
+
+use std::fmt::Write;
+
+use serde_json::Value;
+
+use super::figures::Figure;
+use super::svg_chart::escape;
+
+/// The page for a run: `title`, the claims of `summary` (if given), the figures.
+pub fn page(title: &str, subtitle: &str, summary: Option<&Value>, figures: &[Figure]) -> String {
+    let mut s = String::new();
+    let _ = write!(
+        s,
+        r#"<!DOCTYPE html><html lang="en"><head><meta charset="utf-8"><title>{t}</title><style>
+body {{ font-family: sans-serif; margin: 24px; color: #222; max-width: 1000px; }}
+table {{ border-collapse: collapse; margin: 12px 0 24px; }}
+th, td {{ border: 1px solid #ccc; padding: 4px 8px; text-align: left; font-size: 13px; }}
+td.pass {{ color: #1a7f37; font-weight: bold; }} td.fail {{ color: #c62828; font-weight: bold; }}
+section {{ margin: 18px 0; }} svg.figure {{ border: 1px solid #eee; }}
+</style></head><body><h1>{t}</h1><p>{st}</p>"#,
+        t = escape(title),
+        st = escape(subtitle)
+    );
+    if let Some(claims) = summary.and_then(|v| v.get("claims")).and_then(Value::as_array) {
+        s.push_str(r#"<h2>Claims</h2><table id="claims"><tr><th>claim</th><th>statement</th><th>measured</th><th>bound</th><th>result</th></tr>"#);
+        for c in claims {
+            let measured =
+                c.get("measured").and_then(Value::as_f64).map_or("not measured".to_string(), |v| format!("{v:.6}"));
+            let pass = c.get("pass").and_then(Value::as_bool).unwrap_or(false);
+            let _ = write!(
+                s,
+                r#"<tr><td>{}</td><td>{}</td><td>{measured}</td><td>{} {}</td><td class="{}">{}</td></tr>"#,
+                escape(c.get("id").and_then(Value::as_str).unwrap_or("")),
+                escape(c.get("statement").and_then(Value::as_str).unwrap_or("")),
+                escape(c.get("comparison").and_then(Value::as_str).unwrap_or("")),
+                c.get("bound").and_then(Value::as_f64).map_or(String::new(), |b| format!("{b}")),
+                if pass { "pass" } else { "fail" },
+                if pass { "pass" } else { "FAIL" },
+            );
+        }
+        s.push_str("</table>");
+    }
+    s.push_str("<h2>Figures</h2><ul>");
+    for f in figures {
+        let _ = write!(s, r##"<li><a href="#{}">{}</a></li>"##, f.id, escape(&f.chart.title));
+    }
+    s.push_str("</ul>");
+    for f in figures {
+        let _ = write!(s, r#"<section><h3>{}</h3>{}</section>"#, escape(&f.chart.title), f.chart.to_svg(f.id));
+    }
+    s.push_str("</body></html>\n");
+    s
+}
