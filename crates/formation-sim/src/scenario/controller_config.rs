@@ -84,6 +84,7 @@ impl ControllerConfig {
     pub fn command_limit(&self) -> Option<f64> {
         match self {
             ControllerConfig::CollisionFreeFormation(c) => Some(c.max_force),
+            ControllerConfig::CascadePid(_) | ControllerConfig::DelaySynchronization(_) => None,
         }
     }
 
