@@ -39,6 +39,21 @@ enum Command {
         #[arg(long)]
         no_log: bool,
     },
+    /// Run one scenario under each controller of its `[compare]` section and tabulate them:
+    /// prints the table, writes `compare.csv` and `compare.md` into the output folder.
+    Compare {
+        /// the scenario file (TOML)
+        file: PathBuf,
+        /// comma-separated labels from `[compare]` (default: all)
+        #[arg(long, value_delimiter = ',')]
+        controllers: Vec<String>,
+        /// output folder [default: out/<scenario name>]
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// simulated time in seconds (overrides the scenario's)
+        #[arg(long)]
+        duration: Option<f64>,
+    },
     /// Validate a scenario without running it.
     Check {
         /// the scenario file (TOML)
@@ -80,6 +95,21 @@ fn run_cli(cli: Cli) -> Result<ExitCode> {
             Ok(ExitCode::SUCCESS)
         }
         Command::List { dir } => list(dir),
+        Command::Compare { file, controllers, out, duration } => {
+            let scenario = load(&file, None, duration)?;
+            let out = out.unwrap_or_else(|| PathBuf::from("out").join(&scenario.name));
+            std::fs::create_dir_all(&out)
+                .with_context(|| format!("{}: cannot create the output folder", out.display()))?;
+            let table = formation_sim::compare::compare(&scenario, &controllers, &file.display().to_string())?;
+            print!("{}", table.to_text());
+            println!("{}", table.legend());
+            for (name, text) in [("compare.csv", table.to_csv()), ("compare.md", table.to_markdown())] {
+                let path = out.join(name);
+                std::fs::write(&path, text).with_context(|| format!("{}: cannot write", path.display()))?;
+                println!("  {}", path.display());
+            }
+            Ok(ExitCode::SUCCESS)
+        }
     }
 }
 

@@ -11,6 +11,8 @@ pub enum Actuation<T: Real> {
     Force(Vec3<T>),
     /// P0: `F = [T, L sin(phi), L cos(phi)]` in the wind-axis frame [N]
     WindAxisForce(Vec3<T>),
+    /// P1: commanded `[V^c, chi^c, gamma^c]` of the kinematic fixed-wing [m/s, rad, rad]
+    SpeedHeadingPath(Vec3<T>),
 }
 
 /// The kind of an [`Actuation`], for compatibility checks.
@@ -20,6 +22,8 @@ pub enum ActuationKind {
     Force,
     /// [`Actuation::WindAxisForce`]
     WindAxisForce,
+    /// [`Actuation::SpeedHeadingPath`]
+    SpeedHeadingPath,
 }
 
 impl<T: Real> Actuation<T> {
@@ -28,13 +32,14 @@ impl<T: Real> Actuation<T> {
         match self {
             Actuation::Force(_) => ActuationKind::Force,
             Actuation::WindAxisForce(_) => ActuationKind::WindAxisForce,
+            Actuation::SpeedHeadingPath(_) => ActuationKind::SpeedHeadingPath,
         }
     }
 
     /// The command as a 3-vector in its own units (for logging and effort metrics).
     pub fn as_vec3(&self) -> Vec3<T> {
         match self {
-            Actuation::Force(f) | Actuation::WindAxisForce(f) => *f,
+            Actuation::Force(f) | Actuation::WindAxisForce(f) | Actuation::SpeedHeadingPath(f) => *f,
         }
     }
 }

@@ -24,6 +24,13 @@ pub enum ParamError {
         /// upper bound
         max: f64,
     },
+    /// `name` must be strictly below `other`
+    NotBelow {
+        /// parameter name as in the params struct
+        name: &'static str,
+        /// the parameter it must stay below
+        other: &'static str,
+    },
     /// P0 Lemma 2: `l1*l2 - l3/m > 0` fails, so the ESO error matrix `M_i` is not Hurwitz
     EsoNotHurwitz {
         /// the value of `l1*l2 - l3/m`, which must be positive
@@ -39,6 +46,7 @@ impl fmt::Display for ParamError {
             ParamError::OutOfRange { name, min, max } => {
                 write!(f, "`{name}` must lie in [{min}, {max}]")
             }
+            ParamError::NotBelow { name, other } => write!(f, "`{name}` must be below `{other}`"),
             ParamError::EsoNotHurwitz { margin } => write!(
                 f,
                 "ESO gains break the Hurwitz condition l1*l2 - l3/m > 0 (P0 Lemma 2): l1*l2 - l3/m = {margin}"
@@ -54,9 +62,10 @@ impl ParamError {
     /// Name of the offending parameter (`"l"` for the ESO gains).
     pub fn parameter(&self) -> &'static str {
         match self {
-            ParamError::NotPositive { name } | ParamError::NotFinite { name } | ParamError::OutOfRange { name, .. } => {
-                name
-            }
+            ParamError::NotPositive { name }
+            | ParamError::NotFinite { name }
+            | ParamError::OutOfRange { name, .. }
+            | ParamError::NotBelow { name, .. } => name,
             ParamError::EsoNotHurwitz { .. } => "l",
         }
     }

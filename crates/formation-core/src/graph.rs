@@ -1,5 +1,7 @@
 //! Consensus terms over the communication graph.
 
 pub mod consensus;
+pub mod formation_error;
 
 pub use consensus::{ConsensusTerm, velocity_consensus};
+pub use formation_error::{FormationError, formation_error};

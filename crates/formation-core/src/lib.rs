@@ -50,6 +50,6 @@ pub use error::ParamError;
 pub use flags::TickFlags;
 pub use math::{Mat3, Vec3};
 pub use message::{Message, Received, SHARED_LEN};
-pub use observation::{Observation, ObstacleReading, SensedNeighbour, TargetReading};
+pub use observation::{LeaderReading, Observation, ObstacleReading, SensedNeighbour, TargetReading};
 pub use real::Real;
 pub use state::OwnState;

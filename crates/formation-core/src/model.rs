@@ -1,7 +1,9 @@
 //! Model terms a controller needs on board.
 
 pub mod fixed_wing_point_mass;
+pub mod kinematic_fixed_wing;
 pub mod onboard;
 
 pub use fixed_wing_point_mass::{FixedWingParams, WindAxes, wind_axes};
+pub use kinematic_fixed_wing::{KinematicCommand, KinematicLimits, path_frame, velocity_of, wrap_angle};
 pub use onboard::OnboardModel;

@@ -32,6 +32,20 @@ pub struct TargetReading<T: Real> {
     pub position: Vec3<T>,
 }
 
+/// The virtual leader's state as a drone with a direct link to it receives it (P1's pinned
+/// drones, `i in L`); the others get `None` and must estimate it from their neighbours.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LeaderReading<T: Real> {
+    /// leader position [m]
+    pub position: Vec3<T>,
+    /// leader speed `V_L` [m/s]
+    pub speed: T,
+    /// leader heading `chi_L` [rad]
+    pub heading: T,
+    /// leader flight-path angle `gamma_L` [rad]
+    pub path_angle: T,
+}
+
 /// The inputs of one `tick`: the drone's state, the messages that reached it,
 /// its own sensor readings.
 #[derive(Clone, Copy, Debug)]
@@ -48,11 +62,13 @@ pub struct Observation<'a, T: Real> {
     pub obstacles: &'a [ObstacleReading<T>],
     /// target measurement, where the mission has one
     pub target: Option<TargetReading<T>>,
+    /// the virtual leader's state, for the drones pinned to it (P1)
+    pub leader: Option<LeaderReading<T>>,
 }
 
 impl<'a, T: Real> Observation<'a, T> {
     /// An observation of `own` at `time` with nothing received or sensed.
     pub fn alone(time: T, own: OwnState<T>) -> Self {
-        Self { time, own, received: &[], sensed: &[], obstacles: &[], target: None }
+        Self { time, own, received: &[], sensed: &[], obstacles: &[], target: None, leader: None }
     }
 }

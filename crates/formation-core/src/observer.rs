@@ -1,5 +1,9 @@
 //! State and disturbance observers.
 
 pub mod eso;
+pub mod leader_estimator;
 
 pub use eso::{Eso, EsoGainForm, EsoParams};
+pub use leader_estimator::{
+    EstimatorUpdate, FORMATION_OFFSET_SLOTS, LEADER_ESTIMATE_SLOTS, LeaderEstimator, LeaderEstimatorParams, LeaderState,
+};

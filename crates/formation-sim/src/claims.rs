@@ -24,11 +24,44 @@ pub enum ClaimMetric {
     MaxVelocityErrorFinal,
     /// mean over agents of the fraction of ticks saturated [-]
     SaturatedFractionMean,
+    /// P1: time after which `max_i |p_i - p_L - delta_i|` stays below `band` [s] (NaN: never)
+    FormationErrorConvergenceTime,
+    /// P1: time after which `max_i |sigma_i|` stays below `band` [s] (NaN: never)
+    SlidingBandTime,
+    /// P1: `max_{t >= after} max_i |p_i - p_L - delta_i|` [m]
+    FormationErrorMaxAfter,
+    /// P1: `max_i |p_i - p_L - delta_i|` at the end [m]
+    FormationErrorFinal,
+    /// P1: `sum_i H_smc,i(T) / sum_i H_smc,i(0)` [-]
+    HamiltonianRatio,
+    /// P1: largest fraction of agent-ticks spent at any one Table 1 limit [-]
+    LimitTimeFractionMax,
 }
 
 impl ClaimMetric {
     fn needs_after(self) -> bool {
-        matches!(self, ClaimMetric::SyncErrorMaxAfter | ClaimMetric::DisturbanceErrorMaxAfter)
+        matches!(
+            self,
+            ClaimMetric::SyncErrorMaxAfter
+                | ClaimMetric::DisturbanceErrorMaxAfter
+                | ClaimMetric::FormationErrorMaxAfter
+        )
+    }
+
+    fn needs_band(self) -> bool {
+        matches!(self, ClaimMetric::FormationErrorConvergenceTime | ClaimMetric::SlidingBandTime)
+    }
+
+    fn needs_leader(self) -> bool {
+        matches!(
+            self,
+            ClaimMetric::FormationErrorConvergenceTime
+                | ClaimMetric::SlidingBandTime
+                | ClaimMetric::FormationErrorMaxAfter
+                | ClaimMetric::FormationErrorFinal
+                | ClaimMetric::HamiltonianRatio
+                | ClaimMetric::LimitTimeFractionMax
+        )
     }
 }
 
@@ -45,6 +78,9 @@ pub struct ClaimConfig {
     /// start of the window for `*_after` metrics [s]
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub after: Option<f64>,
+    /// the band of `*_convergence_time` / `sliding_band_time` metrics [m]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub band: Option<f64>,
     /// the measured value must be strictly above this
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub above: Option<f64>,
@@ -74,7 +110,18 @@ pub struct ClaimResult {
 
 impl ClaimConfig {
     /// Checks the claim's shape; paths are relative to this claim.
-    pub fn validate(&self, _s: &Scenario) -> Result<(), ConfigError> {
+    pub fn validate(&self, s: &Scenario) -> Result<(), ConfigError> {
+        if self.metric.needs_leader() && s.leader.is_none() {
+            return Err(ConfigError::new("metric", "this metric measures against the virtual leader: add `[leader]`"));
+        }
+        match (self.metric.needs_band(), self.band) {
+            (true, None) => return Err(ConfigError::new("band", "this metric needs `band` [m]")),
+            (true, Some(b)) if !(b.is_finite() && b > 0.0) => {
+                return Err(ConfigError::new("band", "must be finite and positive"));
+            }
+            (false, Some(_)) => return Err(ConfigError::new("band", "this metric takes no band")),
+            _ => {}
+        }
         if self.id.trim().is_empty() {
             return Err(ConfigError::new("id", "must not be empty"));
         }
@@ -100,7 +147,7 @@ impl ClaimConfig {
     /// The claim checked against a finished run (a window that starts after the run's end
     /// measures nothing: the claim is reported as not holding, with a null value).
     pub fn check(&self, metrics: &RunMetrics) -> ClaimResult {
-        let measured = measure(self.metric, self.after.unwrap_or(0.0), metrics);
+        let measured = measure(self.metric, self.after.unwrap_or(0.0), self.band.unwrap_or(0.0), metrics);
         let (comparison, bound, pass) = match (self.above, self.below) {
             (Some(b), _) => ("above", b, measured > b),
             (None, Some(b)) => ("below", b, measured < b),
@@ -119,7 +166,9 @@ impl ClaimConfig {
 }
 
 /// The value of `metric` on a finished run (NaN when the run cannot measure it).
-pub fn measure(metric: ClaimMetric, after: f64, m: &RunMetrics) -> f64 {
+pub fn measure(metric: ClaimMetric, after: f64, band: f64, m: &RunMetrics) -> f64 {
+    let f = m.formation();
+    let on_formation = |g: &dyn Fn(&crate::metrics::FormationMetrics) -> f64| f.map_or(f64::NAN, g);
     let series = m.series();
     let window = || series.iter().filter(move |p| p.time >= after);
     let summary = || m.summary();
@@ -136,6 +185,19 @@ pub fn measure(metric: ClaimMetric, after: f64, m: &RunMetrics) -> f64 {
         ClaimMetric::SaturatedFractionMean => {
             let f = summary().saturated_fraction;
             if f.is_empty() { f64::NAN } else { f.iter().sum::<f64>() / f.len() as f64 }
+        }
+        ClaimMetric::FormationErrorConvergenceTime => {
+            on_formation(&|f| f.settling_time(band, |p| p.max_position_error))
+        }
+        ClaimMetric::SlidingBandTime => on_formation(&|f| f.settling_time(band, |p| p.max_sliding)),
+        ClaimMetric::FormationErrorMaxAfter => on_formation(&|f| f.max_after(after, |p| p.max_position_error)),
+        ClaimMetric::FormationErrorFinal => on_formation(&|f| f.summary().position_error_final),
+        ClaimMetric::HamiltonianRatio => on_formation(&|f| {
+            let s = f.summary();
+            s.hamiltonian_final / s.hamiltonian_initial
+        }),
+        ClaimMetric::LimitTimeFractionMax => {
+            on_formation(&|f| f.limit_time_fraction().iter().map(|(_, x)| *x).fold(0.0, f64::max))
         }
     }
 }

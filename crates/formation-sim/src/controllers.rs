@@ -1,7 +1,11 @@
 //! The on-board controllers as the simulator drives them: one object per drone, built
 //! from the scenario, behind one object-safe interface over `formation_core::Controller`.
 
-use formation_core::control::{CollisionFreeFormation, CollisionFreeFormationParams};
+use formation_core::control::{
+    CollisionFreeFormation, CollisionFreeFormationParams, ConsensusFormation, ConsensusFormationParams, ImprovedSmc,
+    ImprovedSmcParams, Pbsmc, PbsmcParams,
+};
+use formation_core::model::KinematicLimits;
 use formation_core::model::OnboardModel;
 use formation_core::observer::Eso;
 use formation_core::potential::BarrierPotential;
@@ -94,7 +98,80 @@ pub fn build_controller(s: &Scenario, i: usize) -> Result<Box<dyn AgentControlle
             }
             Ok(Box::new(ctrl))
         }
+        ControllerConfig::Pbsmc(c) => {
+            let limits = kinematic_limits(s)?;
+            let params = PbsmcParams {
+                limits,
+                estimator: c.estimator,
+                offset: agent.offset(),
+                k: c.k,
+                kp: c.kp,
+                kd: c.kd,
+                ks: c.ks,
+                boundary_layer: c.boundary_layer,
+            };
+            Ok(Box::new(Pbsmc::new(params).map_err(|e| p1_error(s, i, e))?))
+        }
+        ControllerConfig::ConsensusFormation(c) => {
+            let params = ConsensusFormationParams {
+                limits: kinematic_limits(s)?,
+                estimator: c.estimator,
+                offset: agent.offset(),
+                position_gain: c.position_gain,
+                velocity_gain: c.velocity_gain,
+                leader_weight: c.leader_weight,
+            };
+            Ok(Box::new(ConsensusFormation::new(params).map_err(|e| p1_error(s, i, e))?))
+        }
+        ControllerConfig::ImprovedSmc(c) => {
+            let params = ImprovedSmcParams {
+                limits: kinematic_limits(s)?,
+                estimator: c.estimator,
+                offset: agent.offset(),
+                lambda: c.lambda,
+                reaching_gain: c.reaching_gain,
+                switching_gain: c.switching_gain,
+                boundary_layer: c.boundary_layer,
+            };
+            Ok(Box::new(ImprovedSmc::new(params).map_err(|e| p1_error(s, i, e))?))
+        }
+        ControllerConfig::Dmpc(c) => {
+            let d = crate::dmpc::Dmpc::new(c, kinematic_limits(s)?, agent.offset(), s.simulation.control_period)
+                .map_err(|e| p1_error(s, i, e))?;
+            Ok(Box::new(d))
+        }
     }
+}
+
+/// The lags and limits of the kinematic plant, which P1's controllers respect.
+fn kinematic_limits(s: &Scenario) -> Result<KinematicLimits<f64>, ConfigError> {
+    match &s.plant {
+        PlantConfig::KinematicFixedWing(l) => Ok(*l),
+        other => Err(ConfigError::new(
+            "plant",
+            format!(
+                "`{}` commands speed, heading and path angle: it needs `[plant.kinematic_fixed_wing]`, not `{}`",
+                s.controller.name(),
+                other.name()
+            ),
+        )),
+    }
+}
+
+/// A P1 controller's parameter error at its key (estimator keys under `.estimator`, limits under the plant).
+fn p1_error(s: &Scenario, i: usize, e: ParamError) -> ConfigError {
+    let key = s.controller.key();
+    let name = e.parameter();
+    let path = match name {
+        "kappa" | "gain" => format!("{key}.estimator.{name}"),
+        "width" => format!("{key}.boundary_layer.width"),
+        "offset" => format!("agents[{i}].formation_offset"),
+        n if n.starts_with("k_") || n.contains("speed") || n.contains("path_angle") || n.starts_with("max_") => {
+            format!("plant.kinematic_fixed_wing.{n}")
+        }
+        n => format!("{key}.{n}"),
+    };
+    ConfigError::new(path, format!("{e} (agent {i})"))
 }
 
 /// A core parameter error as a scenario error at `section.<parameter>`.

@@ -6,8 +6,10 @@
 //! only what that drone would: its state, the messages that reached it, its sensors.
 
 pub mod claims;
+pub mod compare;
 pub mod config_error;
 pub mod controllers;
+pub mod dmpc;
 pub mod error;
 pub mod integrate;
 pub mod metrics;

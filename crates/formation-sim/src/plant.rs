@@ -4,6 +4,7 @@ pub mod any_plant;
 pub mod double_integrator;
 pub mod environment;
 pub mod fixed_wing_point_mass;
+pub mod kinematic_fixed_wing;
 pub mod swarm;
 
 use formation_core::{Actuation, OwnState, Vec3};
@@ -12,6 +13,7 @@ pub use any_plant::AnyPlant;
 pub use double_integrator::DoubleIntegrator;
 pub use environment::{CalmAir, Environment};
 pub use fixed_wing_point_mass::FixedWingPointMass;
+pub use kinematic_fixed_wing::{KinematicFixedWing, LIMIT_NAMES, LimitActivity};
 pub use swarm::{AgentModel, Swarm};
 
 /// Why a plant state cannot be integrated further.
@@ -45,4 +47,15 @@ pub trait Plant: Send + Sync {
     fn check(&self, x: &[f64]) -> Result<(), PlantFault>;
     /// Short name for logs.
     fn name(&self) -> &'static str;
+    /// Which actuator limits act on drone `i` now (plants with Table-1-style limits only).
+    fn limit_activity<E: Environment>(
+        &self,
+        _t: f64,
+        _x: &[f64],
+        _i: usize,
+        _input: &Actuation<f64>,
+        _env: &E,
+    ) -> Option<LimitActivity> {
+        None
+    }
 }

@@ -4,6 +4,7 @@
 pub mod agents;
 pub mod controller_config;
 pub mod document;
+pub mod leader;
 pub mod load;
 pub mod locate;
 pub mod plant_config;
@@ -14,6 +15,7 @@ pub mod validate;
 pub use agents::AgentConfig;
 pub use controller_config::{CollisionFreeFormationConfig, ControllerConfig, OnboardModelChoice};
 pub use document::Scenario;
+pub use leader::LeaderConfig;
 pub use load::ScenarioError;
 pub use plant_config::{DoubleIntegratorConfig, FixedWingConfig, PlantConfig};
 pub use sensing::SensingConfig;

@@ -2,13 +2,14 @@
 //! network carries the broadcasts, and the plant is integrated with the inputs held.
 
 use std::path::PathBuf;
+use std::time::{Duration, Instant};
 
 use formation_core::{Actuation, Message, Observation, OwnState, Received, SensedNeighbour, Vec3};
 
 use crate::controllers::{AgentController, TickRecord, build_controller};
 use crate::integrate::{DormandPrince, Integrator, IntegratorKind, Rk4};
 use crate::metrics::run_metrics::AgentSample;
-use crate::metrics::{ClosestPair, RunMetrics};
+use crate::metrics::{ClosestPair, FormationSample, RunMetrics};
 use crate::network::Network;
 use crate::plant::{AnyPlant, Plant};
 use crate::record::{AgentFrame, Frame, MetricsFrame, RecordMeta, Recorder};
@@ -54,6 +55,9 @@ pub struct Simulation {
     log: Option<PathBuf>,
     recorder: Option<Recorder>,
     last_closest: Option<ClosestPair>,
+    formation_samples: Vec<FormationSample>,
+    controller_time: Duration,
+    controller_ticks: u64,
 }
 
 impl Simulation {
@@ -86,7 +90,11 @@ impl Simulation {
             steps: settings.steps(),
             record_every: settings.record_every(),
             dt,
-            metrics: RunMetrics::new(n, dt),
+            metrics: if scenario.leader.is_some() {
+                RunMetrics::new(n, dt).with_formation()
+            } else {
+                RunMetrics::new(n, dt)
+            },
             sensing_range: scenario.sensing.range(),
             scenario,
             source: source.to_string(),
@@ -111,6 +119,9 @@ impl Simulation {
             log: options.log,
             recorder: None,
             last_closest: None,
+            formation_samples: Vec::with_capacity(n),
+            controller_time: Duration::ZERO,
+            controller_ticks: 0,
         })
     }
 
@@ -149,6 +160,12 @@ impl Simulation {
         &self.metrics
     }
 
+    /// Wall-clock time spent inside the controllers' ticks, and the number of ticks
+    /// (not in the summary, which stays deterministic).
+    pub fn controller_wall_time(&self) -> (Duration, u64) {
+        (self.controller_time, self.controller_ticks)
+    }
+
     /// Advances one control period.
     pub fn step(&mut self) -> Result<(), SimError> {
         let t = self.time();
@@ -174,8 +191,12 @@ impl Simulation {
                 sensed: &self.sensed,
                 obstacles: &[],
                 target: None,
+                leader: self.scenario.leader.as_ref().filter(|l| l.is_pinned(i)).map(|l| l.at(t)),
             };
+            let started = Instant::now();
             self.controllers[i].tick(&observation, self.dt, &mut self.ticks[i]);
+            self.controller_time += started.elapsed();
+            self.controller_ticks += 1;
             if let Some(a) = self.ticks[i].actuation {
                 self.inputs[i] = a;
             }
@@ -257,6 +278,28 @@ impl Simulation {
             });
         }
         self.last_closest = self.metrics.sample(t, &self.samples, &self.positions, &self.velocities);
+        if let Some(leader) = self.scenario.leader.as_ref() {
+            let l = leader.at(t);
+            let v_l = formation_core::model::velocity_of(l.speed, l.heading, l.path_angle);
+            self.formation_samples.clear();
+            for i in 0..self.controllers.len() {
+                let tick = &self.ticks[i];
+                let term = |name: &str| tick.names.iter().position(|n| *n == name).map(|k| tick.terms[k]);
+                let offset = self.scenario.agents[i].offset();
+                self.formation_samples.push(FormationSample {
+                    position_error: (self.positions[i] - l.position - offset).norm(),
+                    velocity_error: (self.velocities[i] - v_l).norm(),
+                    sliding: term("sliding_variable").map(|s| Vec3::from(s).norm()),
+                    hamiltonian: term("hamiltonian").map(|h| h[0]),
+                    command: match self.inputs[i] {
+                        Actuation::SpeedHeadingPath(u) => Some(u),
+                        _ => None,
+                    },
+                    limits: self.plant.limit_activity(t, &self.x, i, &self.inputs[i], &self.world),
+                });
+            }
+            self.metrics.sample_formation(t, &self.formation_samples);
+        }
     }
 
     fn record_frame(&mut self, t: f64) -> Result<(), SimError> {

@@ -3,6 +3,7 @@
 use formation_core::Vec3;
 use serde::Serialize;
 
+use super::formation_error::{FormationMetrics, FormationSample, FormationSummary};
 use super::pairwise::{ClosestPair, closest_pair};
 use super::sync_error::{max_velocity_error, sync_error};
 
@@ -41,6 +42,7 @@ pub struct RunMetrics {
     disturbance_final: Vec<f64>,
     final_max_velocity_error: f64,
     dt: f64,
+    formation: Option<FormationMetrics>,
 }
 
 /// Per-agent inputs to one sample.
@@ -85,7 +87,26 @@ impl RunMetrics {
             disturbance_final: vec![f64::NAN; n],
             final_max_velocity_error: 0.0,
             dt,
+            formation: None,
         }
+    }
+
+    /// Also accumulates P1's formation metrics (runs with a virtual leader).
+    pub fn with_formation(mut self) -> Self {
+        self.formation = Some(FormationMetrics::new(self.n, self.dt));
+        self
+    }
+
+    /// Adds the formation samples at `time` (ignored without `with_formation`).
+    pub fn sample_formation(&mut self, time: f64, agents: &[FormationSample]) {
+        if let Some(f) = self.formation.as_mut() {
+            f.sample(time, agents);
+        }
+    }
+
+    /// P1's formation metrics, in runs with a virtual leader.
+    pub fn formation(&self) -> Option<&FormationMetrics> {
+        self.formation.as_ref()
     }
 
     /// Adds the sample at `time`; returns the closest pair then.
@@ -172,6 +193,7 @@ impl RunMetrics {
             saturated_fraction: self.saturated.iter().map(|c| *c as f64 / samples).collect(),
             non_finite_input_ticks: self.non_finite.iter().sum(),
             barrier_breached_ticks: self.breached.iter().sum(),
+            formation: self.formation.as_ref().map(|f| f.summary()),
         }
     }
 }
@@ -231,4 +253,7 @@ pub struct RunMetricsSummary {
     pub non_finite_input_ticks: u64,
     /// ticks (all agents) that saw a breached barrier
     pub barrier_breached_ticks: u64,
+    /// P1's formation metrics (runs with a virtual leader)
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub formation: Option<FormationSummary>,
 }

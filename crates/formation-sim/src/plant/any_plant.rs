@@ -2,7 +2,9 @@
 
 use formation_core::{Actuation, OwnState, Vec3};
 
-use super::{DoubleIntegrator, Environment, FixedWingPointMass, Plant, PlantFault, Swarm};
+use super::{
+    DoubleIntegrator, Environment, FixedWingPointMass, KinematicFixedWing, LimitActivity, Plant, PlantFault, Swarm,
+};
 use crate::scenario::{PlantConfig, Scenario};
 
 /// Every plant the scenarios can name.
@@ -12,6 +14,8 @@ pub enum AnyPlant {
     FixedWing(Swarm<FixedWingPointMass>),
     /// the double integrators of the proofs
     DoubleIntegrator(Swarm<DoubleIntegrator>),
+    /// P1's kinematic fixed-wing with lags and Table 1 limits
+    Kinematic(Swarm<KinematicFixedWing>),
 }
 
 impl AnyPlant {
@@ -41,6 +45,16 @@ impl AnyPlant {
                     })
                     .collect(),
             )),
+            PlantConfig::KinematicFixedWing(limits) => AnyPlant::Kinematic(Swarm::new(
+                s.agents
+                    .iter()
+                    .map(|a| KinematicFixedWing {
+                        limits: *limits,
+                        position: a.initial_position(),
+                        kinematics: a.initial_kinematics(),
+                    })
+                    .collect(),
+            )),
         }
     }
 }
@@ -50,6 +64,7 @@ macro_rules! each {
         match $self {
             AnyPlant::FixedWing($p) => $e,
             AnyPlant::DoubleIntegrator($p) => $e,
+            AnyPlant::Kinematic($p) => $e,
         }
     };
 }
@@ -78,5 +93,15 @@ impl Plant for AnyPlant {
     }
     fn name(&self) -> &'static str {
         each!(self, p => p.name())
+    }
+    fn limit_activity<E: Environment>(
+        &self,
+        t: f64,
+        x: &[f64],
+        i: usize,
+        input: &Actuation<f64>,
+        env: &E,
+    ) -> Option<LimitActivity> {
+        each!(self, p => p.limit_activity(t, x, i, input, env))
     }
 }

@@ -22,8 +22,8 @@ impl DoubleIntegrator {
     fn force_of(input: &Actuation<f64>) -> Vec3<f64> {
         match input {
             Actuation::Force(f) => *f,
-            // a wind-axis force has no frame without the airframe model: refused at validation
-            Actuation::WindAxisForce(_) => Vec3::zeros(),
+            // a wind-axis force or a kinematic command has no meaning without the airframe model: refused at validation
+            Actuation::WindAxisForce(_) | Actuation::SpeedHeadingPath(_) => Vec3::zeros(),
         }
     }
 }

@@ -45,6 +45,8 @@ impl FixedWingPointMass {
                 None => (Vec3::zeros(), 0.0),
             },
             Actuation::Force(f) => (*f, 0.0),
+            // a kinematic command is refused at validation for this plant
+            Actuation::SpeedHeadingPath(_) => (Vec3::zeros(), 0.0),
         }
     }
 }

@@ -2,6 +2,7 @@
 
 use formation_core::{Actuation, OwnState, Vec3};
 
+use super::kinematic_fixed_wing::LimitActivity;
 use super::{Environment, Plant, PlantFault};
 
 /// The dynamics of one vehicle that does not interact physically with the others.
@@ -20,6 +21,10 @@ pub trait AgentModel: Send + Sync {
     fn unknown_force(&self, x: &[f64], input: &Actuation<f64>, force: Vec3<f64>, wind: Vec3<f64>) -> Vec3<f64>;
     /// Why this state is outside the model's envelope, if it is.
     fn fault(&self, x: &[f64]) -> Option<String>;
+    /// Which actuator limits act at this state and input, for plants that have them.
+    fn limits(&self, _x: &[f64], _input: &Actuation<f64>, _force: Vec3<f64>) -> Option<LimitActivity> {
+        None
+    }
 }
 
 /// Independent agents of one model.
@@ -86,5 +91,17 @@ impl<M: AgentModel> Plant for Swarm<M> {
 
     fn name(&self) -> &'static str {
         M::NAME
+    }
+
+    fn limit_activity<E: Environment>(
+        &self,
+        t: f64,
+        x: &[f64],
+        i: usize,
+        input: &Actuation<f64>,
+        env: &E,
+    ) -> Option<LimitActivity> {
+        let n = M::STATE_LEN;
+        self.agents[i].limits(&x[i * n..(i + 1) * n], input, env.force(i, t))
     }
 }

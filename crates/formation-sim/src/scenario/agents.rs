@@ -27,6 +27,9 @@ pub struct AgentConfig {
     /// initial flight-path angle `gamma`, positive climbing [deg]
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub path_angle_deg: Option<f64>,
+    /// formation offset `delta_i` from the virtual leader (P1's `xi_id`, position part) [m]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub formation_offset: Option<[f64; 3]>,
 }
 
 impl AgentConfig {
@@ -46,10 +49,33 @@ impl AgentConfig {
         Vec3::new(speed * chi.cos() * gamma.cos(), speed * chi.sin() * gamma.cos(), speed * gamma.sin())
     }
 
+    /// Initial `[V, chi, gamma]` [m/s, rad, rad] (valid after `validate`).
+    pub fn initial_kinematics(&self) -> Vec3<f64> {
+        if self.velocity.is_some() {
+            let v = self.initial_velocity();
+            let speed = v.norm();
+            let path = if speed > 0.0 { (v.z / speed).clamp(-1.0, 1.0).asin() } else { 0.0 };
+            return Vec3::new(speed, v.y.atan2(v.x), path);
+        }
+        Vec3::new(
+            self.speed.unwrap_or(0.0),
+            self.heading_deg.unwrap_or(0.0).to_radians(),
+            self.path_angle_deg.unwrap_or(0.0).to_radians(),
+        )
+    }
+
+    /// Formation offset `delta_i` [m] (zero when not given).
+    pub fn offset(&self) -> Vec3<f64> {
+        Vec3::from(self.formation_offset.unwrap_or([0.0; 3]))
+    }
+
     /// Checks the values; paths are relative to this agent's table.
     pub fn validate(&self) -> Result<(), ConfigError> {
         positive("mass", self.mass)?;
         finite3("position", &self.position)?;
+        if let Some(o) = &self.formation_offset {
+            finite3("formation_offset", o)?;
+        }
         match (self.velocity, self.speed) {
             (Some(v), None) => {
                 finite3("velocity", &v)?;
@@ -96,6 +122,7 @@ mod tests {
             speed: Some(60.0),
             heading_deg: Some(90.0),
             path_angle_deg: None,
+            formation_offset: None,
         }
     }
 

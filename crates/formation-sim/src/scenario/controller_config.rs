@@ -2,8 +2,9 @@
 
 use formation_core::control::{DisturbanceSign, SaturationScope};
 use formation_core::observer::EsoParams;
+use formation_core::observer::LeaderEstimatorParams;
 use formation_core::potential::BarrierParams;
-use formation_core::saturation::AntiWindupParams;
+use formation_core::saturation::{AntiWindupParams, BoundaryLayer};
 use serde::{Deserialize, Serialize};
 
 /// The controller, as `[controller.collision_free_formation]` (more kinds come with P1 to P4).
@@ -12,6 +13,74 @@ use serde::{Deserialize, Serialize};
 pub enum ControllerConfig {
     /// P0: ESO + saturation with anti-windup + barrier potentials + delayed consensus
     CollisionFreeFormation(CollisionFreeFormationConfig),
+    /// P1: passivity-based sliding-mode control on the kinematic fixed-wing
+    Pbsmc(PbsmcConfig),
+    /// P1 Table 3 baseline: leader-following consensus control (CC)
+    ConsensusFormation(ConsensusFormationConfig),
+    /// P1 Table 3 baseline: improved sliding-mode control (ISMC)
+    ImprovedSmc(ImprovedSmcConfig),
+    /// P1 Table 3 baseline: distributed MPC, one clarabel QP per drone and control period
+    Dmpc(crate::dmpc::DmpcConfig),
+}
+
+fn sign_layer() -> BoundaryLayer<f64> {
+    BoundaryLayer::Sign
+}
+
+/// P1's PBSMC gains (section 5.1); lags and limits come from `[plant.kinematic_fixed_wing]`,
+/// offsets from each agent's `formation_offset`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PbsmcConfig {
+    /// leader consensus estimator (`kappa`, `gain`, `propagate`)
+    pub estimator: LeaderEstimatorParams<f64>,
+    /// sliding-surface gain `K` (diagonal) [s]
+    pub k: [f64; 3],
+    /// `K_p` (diagonal: 3 position rows [1/s^2], 3 velocity rows [1/s])
+    pub kp: [f64; 6],
+    /// `K_d` (diagonal: 3 position rows [1/s], 3 velocity rows [-])
+    pub kd: [f64; 6],
+    /// `K_s` (diagonal) [m/s^2]
+    pub ks: [f64; 3],
+    /// `{ kind = "sign" }` (as printed, default), `{ kind = "saturation", width = phi }` or `{ kind = "tanh", width = phi }`
+    #[serde(default = "sign_layer")]
+    pub boundary_layer: BoundaryLayer<f64>,
+}
+
+/// CC gains (P1 gives none: ours, docs/papers_p1.md).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ConsensusFormationConfig {
+    /// leader estimator (broadcast and logged errors only)
+    #[serde(default)]
+    pub estimator: LeaderEstimatorParams<f64>,
+    /// position consensus gain `k_q` [1/s^2]
+    pub position_gain: f64,
+    /// velocity consensus gain `k_v` [1/s]
+    pub velocity_gain: f64,
+    /// weight `kappa` of a pinned drone's leader link [-]
+    pub leader_weight: f64,
+}
+
+/// ISMC gains (P1 gives none: ours, docs/papers_p1.md).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ImprovedSmcConfig {
+    /// leader consensus estimator
+    pub estimator: LeaderEstimatorParams<f64>,
+    /// surface slope `lambda` [1/s]
+    pub lambda: f64,
+    /// exponential reaching gain `k_1` [1/s]
+    pub reaching_gain: f64,
+    /// switching gain `k_2` [m/s^2]
+    pub switching_gain: f64,
+    /// switching function (default: saturation of width 1 m/s)
+    #[serde(default = "ismc_layer")]
+    pub boundary_layer: BoundaryLayer<f64>,
+}
+
+fn ismc_layer() -> BoundaryLayer<f64> {
+    BoundaryLayer::Saturation { width: 1.0 }
 }
 
 /// Which model the on-board feedback linearisation compensates.
@@ -58,6 +127,10 @@ impl ControllerConfig {
     pub fn name(&self) -> &'static str {
         match self {
             ControllerConfig::CollisionFreeFormation(_) => "collision_free_formation",
+            ControllerConfig::Pbsmc(_) => "pbsmc",
+            ControllerConfig::ConsensusFormation(_) => "consensus_formation",
+            ControllerConfig::ImprovedSmc(_) => "improved_smc",
+            ControllerConfig::Dmpc(_) => "dmpc",
         }
     }
 
@@ -70,13 +143,17 @@ impl ControllerConfig {
     pub fn safety_distance(&self) -> Option<f64> {
         match self {
             ControllerConfig::CollisionFreeFormation(c) => Some(c.barrier.safety_distance),
+            _ => None,
         }
     }
 
     /// Whether the controller's guarantees need a strongly connected graph.
     pub fn needs_strong_connectivity(&self) -> bool {
-        match self {
-            ControllerConfig::CollisionFreeFormation(_) => true,
-        }
+        matches!(self, ControllerConfig::CollisionFreeFormation(_))
+    }
+
+    /// Whether the controller follows P1's virtual leader (needs `[leader]` and the kinematic plant).
+    pub fn follows_leader(&self) -> bool {
+        !matches!(self, ControllerConfig::CollisionFreeFormation(_))
     }
 }

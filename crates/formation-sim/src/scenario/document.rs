@@ -2,8 +2,9 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{AgentConfig, ControllerConfig, PlantConfig, SensingConfig, SimulationSettings};
+use super::{AgentConfig, ControllerConfig, LeaderConfig, PlantConfig, SensingConfig, SimulationSettings};
 use crate::claims::ClaimConfig;
+use crate::compare::CompareConfig;
 use crate::network::NetworkConfig;
 use crate::world::DisturbanceConfig;
 
@@ -27,6 +28,9 @@ pub struct Scenario {
     pub agents: Vec<AgentConfig>,
     /// the on-board controller
     pub controller: ControllerConfig,
+    /// the virtual leader and the drones pinned to it (P1)
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub leader: Option<LeaderConfig>,
     /// on-board neighbour sensing
     #[serde(default)]
     pub sensing: SensingConfig,
@@ -38,4 +42,7 @@ pub struct Scenario {
     /// the paper's claims, checked at the end of the run
     #[serde(default)]
     pub claims: Vec<ClaimConfig>,
+    /// alternative controllers for `formation compare` (P1 Table 3 and later papers' baselines)
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub compare: Option<CompareConfig>,
 }

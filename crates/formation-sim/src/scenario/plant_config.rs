@@ -1,12 +1,12 @@
 //! The `[plant.<kind>]` section: which vehicle model the simulator integrates.
 
-use formation_core::model::FixedWingParams;
+use formation_core::model::{FixedWingParams, KinematicLimits};
 use serde::{Deserialize, Serialize};
 
 use super::simulation_settings::positive;
 use crate::ConfigError;
 
-/// The plant, as `[plant.fixed_wing_point_mass]` or `[plant.double_integrator]`.
+/// The plant, as `[plant.fixed_wing_point_mass]`, `[plant.double_integrator]` or `[plant.kinematic_fixed_wing]`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum PlantConfig {
@@ -14,6 +14,9 @@ pub enum PlantConfig {
     FixedWingPointMass(FixedWingConfig),
     /// `m v' = F + d`, the model of the papers' proofs (input: inertial force)
     DoubleIntegrator(DoubleIntegratorConfig),
+    /// P1's kinematic fixed-wing: lags `k_V, k_chi, k_gamma` and Table 1 limits
+    /// (input: `[V^c, chi^c, gamma^c]`; the world's forces act as input disturbances)
+    KinematicFixedWing(KinematicLimits<f64>),
 }
 
 /// Airframe shared by all fixed-wing agents (their masses are per agent).
@@ -97,6 +100,9 @@ impl PlantConfig {
                 Ok(())
             }
             PlantConfig::DoubleIntegrator(c) => positive("double_integrator.max_speed", c.max_speed),
+            PlantConfig::KinematicFixedWing(l) => l
+                .validate()
+                .map_err(|e| ConfigError::new(format!("kinematic_fixed_wing.{}", e.parameter()), e.to_string())),
         }
     }
 
@@ -105,6 +111,7 @@ impl PlantConfig {
         match self {
             PlantConfig::FixedWingPointMass(_) => "fixed_wing_point_mass",
             PlantConfig::DoubleIntegrator(_) => "double_integrator",
+            PlantConfig::KinematicFixedWing(_) => "kinematic_fixed_wing",
         }
     }
 }

@@ -33,8 +33,18 @@ pub fn validate(s: &Scenario) -> Result<(), ConfigError> {
             "the double integrator has no aerodynamics, so wind cannot act on it: give the disturbance as `forces`",
         ));
     }
+    if matches!(s.plant, PlantConfig::KinematicFixedWing(_)) && !is_calm(&s.disturbance.wind) {
+        return Err(ConfigError::new(
+            "disturbance.wind",
+            "the kinematic fixed-wing has no aerodynamics, so wind cannot act on it: give input disturbances as `forces`",
+        ));
+    }
+    check_leader(s)?;
     for i in 0..s.agents.len() {
         build_controller(s, i)?;
+    }
+    if let Some(c) = &s.compare {
+        c.validate(s).map_err(|e| e.within("compare"))?;
     }
     if s.controller.needs_strong_connectivity() {
         check_strong_connectivity(s)?;
@@ -56,6 +66,58 @@ fn check_plant_start(s: &Scenario) -> Result<(), ConfigError> {
                         "initial speed {speed:.2} m/s is below the plant's `min_speed` {} m/s: the aircraft would stall",
                         p.min_speed
                     ),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// P1: a leader section for leader-following controllers, every drone hearing a pinned one.
+fn check_leader(s: &Scenario) -> Result<(), ConfigError> {
+    let n = s.agents.len();
+    if let Some(l) = &s.leader {
+        l.validate(n).map_err(|e| e.within("leader"))?;
+    }
+    if !s.controller.follows_leader() {
+        return Ok(());
+    }
+    let Some(leader) = &s.leader else {
+        return Err(ConfigError::new(
+            "leader",
+            format!(
+                "`{}` follows a virtual leader: add a `[leader]` section (position, speed, heading_deg, pinned)",
+                s.controller.name()
+            ),
+        ));
+    };
+    let links = s.network.topology.links(n).map_err(|e| e.within("network.topology"))?;
+    let hears = crate::network::reaches(n, &links, &leader.pinned);
+    if let Some(i) = hears.iter().position(|h| !h) {
+        return Err(ConfigError::new(
+            "network.topology",
+            format!(
+                "drone {i} cannot reach a pinned drone ({:?}) through the communication graph: its leader estimate would never converge (P1 section 2.2 needs every drone connected to L)",
+                leader.pinned
+            ),
+        ));
+    }
+    if let PlantConfig::KinematicFixedWing(lim) = &s.plant {
+        for (i, a) in s.agents.iter().enumerate() {
+            let k = a.initial_kinematics();
+            if k.x < lim.min_speed || k.x > lim.max_speed {
+                return Err(ConfigError::new(
+                    format!("agents[{i}].{}", if a.velocity.is_some() { "velocity" } else { "speed" }),
+                    format!(
+                        "initial speed {} m/s is outside [V_min, V_max] = [{}, {}] m/s",
+                        k.x, lim.min_speed, lim.max_speed
+                    ),
+                ));
+            }
+            if k.z < lim.min_path_angle || k.z > lim.max_path_angle {
+                return Err(ConfigError::new(
+                    format!("agents[{i}].path_angle_deg"),
+                    "initial path angle is outside [gamma_min, gamma_max]",
                 ));
             }
         }

@@ -1,0 +1,285 @@
+//! `formation compare`: one scenario run under each of several controllers, side by side
+//! (P1 Table 3; every later paper with baselines reuses it).
+//!
+//! A scenario lists its alternatives in `[compare]`: the label of its own `[controller]`,
+//! the band that defines convergence, the start of the window of the error bound, and one
+//! `[[compare.variants]]` table per alternative controller, each with a `name` and a
+//! `[compare.variants.controller.<kind>]` table exactly like the scenario's own `[controller]`.
+//! Everything else (plant, agents, leader, network, disturbances) is shared by every run.
+
+use std::time::Instant;
+
+use serde::{Deserialize, Serialize};
+
+use crate::scenario::{ControllerConfig, Scenario};
+use crate::{ConfigError, RunOptions, SimError, Simulation};
+
+/// The `[compare]` section.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CompareConfig {
+    /// label of the scenario's own `[controller]` in the comparison (`pbsmc`)
+    pub label: String,
+    /// convergence band: the convergence time is the time after which
+    /// `max_i |p_i - p_L - delta_i|` stays below it [m]
+    pub band: f64,
+    /// the error bound is `max_{t >= bound_after} max_i |p_i - p_L - delta_i|` [s]
+    pub bound_after: f64,
+    /// the alternative controllers
+    #[serde(default)]
+    pub variants: Vec<ControllerVariant>,
+}
+
+/// One alternative controller.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ControllerVariant {
+    /// label (`cc`, `ismc`, `dmpc`)
+    pub name: String,
+    /// one-line description for the table
+    #[serde(default)]
+    pub description: String,
+    /// the controller, as under `[controller]`
+    pub controller: ControllerConfig,
+}
+
+impl CompareConfig {
+    /// Every label, the scenario's own first.
+    pub fn labels(&self) -> Vec<&str> {
+        std::iter::once(self.label.as_str()).chain(self.variants.iter().map(|v| v.name.as_str())).collect()
+    }
+
+    /// Checks labels, band, window and that each variant builds on this scenario; paths
+    /// relative to `[compare]`.
+    pub fn validate(&self, s: &Scenario) -> Result<(), ConfigError> {
+        if self.label.trim().is_empty() {
+            return Err(ConfigError::new("label", "must not be empty"));
+        }
+        if !(self.band.is_finite() && self.band > 0.0) {
+            return Err(ConfigError::new("band", format!("must be finite and positive, got {}", self.band)));
+        }
+        if !(self.bound_after.is_finite() && self.bound_after >= 0.0 && self.bound_after < s.simulation.duration) {
+            return Err(ConfigError::new("bound_after", "must lie in [0, duration)"));
+        }
+        for (k, v) in self.variants.iter().enumerate() {
+            if v.name.trim().is_empty() || v.name.contains(',') {
+                return Err(ConfigError::new(format!("variants[{k}].name"), "must be non-empty, without commas"));
+            }
+            if self.labels().iter().filter(|l| **l == v.name).count() > 1 {
+                return Err(ConfigError::new(
+                    format!("variants[{k}].name"),
+                    format!("label `{}` is used twice", v.name),
+                ));
+            }
+            let variant = s.with_controller(v.controller.clone());
+            crate::scenario::validate::validate(&variant)
+                .map_err(|e| if e.path.starts_with("controller") { e.within(&format!("variants[{k}]")) } else { e })?;
+        }
+        Ok(())
+    }
+}
+
+impl Scenario {
+    /// This scenario with another controller, without claims or comparison.
+    pub fn with_controller(&self, controller: ControllerConfig) -> Scenario {
+        let mut s = self.clone();
+        s.controller = controller;
+        s.compare = None;
+        s.claims.clear();
+        s
+    }
+
+    /// The scenario of comparison label `label` (the own controller or a variant).
+    pub fn variant(&self, label: &str) -> Option<Scenario> {
+        let c = self.compare.as_ref()?;
+        if c.label == label {
+            return Some(self.with_controller(self.controller.clone()));
+        }
+        c.variants.iter().find(|v| v.name == label).map(|v| self.with_controller(v.controller.clone()))
+    }
+}
+
+/// One row of the comparison.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct CompareRow {
+    /// label
+    pub label: String,
+    /// controller kind
+    pub controller: String,
+    /// time after which the formation error stays below the band [s] (NaN: never)
+    pub convergence_time: f64,
+    /// mean over agents and ticks of the realised acceleration `|a|` [m/s^2]
+    pub control_effort: f64,
+    /// `max_{t >= bound_after}` of the formation error [m]
+    pub error_bound: f64,
+    /// formation error at the end [m]
+    pub final_error: f64,
+    /// chattering: total variation per second of `[V^c, chi^c, gamma^c]` [m/s/s, rad/s, rad/s]
+    pub chattering: [f64; 3],
+    /// largest fraction of agent-ticks at any one Table 1 limit [-]
+    pub limit_time_fraction: f64,
+    /// wall-clock time per controller tick [us] (machine-dependent)
+    pub tick_wall_time_us: f64,
+}
+
+/// The whole comparison.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Comparison {
+    /// scenario name
+    pub scenario: String,
+    /// convergence band [m]
+    pub band: f64,
+    /// start of the error-bound window [s]
+    pub bound_after: f64,
+    /// one row per controller
+    pub rows: Vec<CompareRow>,
+}
+
+/// Why a comparison cannot run.
+#[derive(Debug, thiserror::Error)]
+pub enum CompareError {
+    /// the scenario has no `[compare]` section
+    #[error("the scenario has no `[compare]` section listing alternative controllers")]
+    NoSection,
+    /// a requested label is not in the scenario
+    #[error("no controller labelled `{0}` in `[compare]` (available: {1})")]
+    UnknownLabel(String, String),
+    /// a run failed
+    #[error("run `{0}`: {1}")]
+    Run(String, SimError),
+}
+
+/// Runs `labels` (all when empty) of scenario `s` and gathers the table.
+pub fn compare(s: &Scenario, labels: &[String], source: &str) -> Result<Comparison, CompareError> {
+    let c = s.compare.as_ref().ok_or(CompareError::NoSection)?;
+    let wanted: Vec<String> =
+        if labels.is_empty() { c.labels().iter().map(|l| l.to_string()).collect() } else { labels.to_vec() };
+    let mut rows = Vec::with_capacity(wanted.len());
+    for label in &wanted {
+        let variant =
+            s.variant(label).ok_or_else(|| CompareError::UnknownLabel(label.clone(), c.labels().join(", ")))?;
+        rows.push(run_row(label, variant, c, source).map_err(|e| CompareError::Run(label.clone(), e))?);
+    }
+    Ok(Comparison { scenario: s.name.clone(), band: c.band, bound_after: c.bound_after, rows })
+}
+
+fn run_row(label: &str, s: Scenario, c: &CompareConfig, source: &str) -> Result<CompareRow, SimError> {
+    let controller = s.controller.name().to_string();
+    let mut sim = Simulation::new(s, source, RunOptions::default())?;
+    let started = Instant::now();
+    sim.run(&mut |_, _| {})?;
+    let _total = started.elapsed();
+    let (wall, ticks) = sim.controller_wall_time();
+    let m = sim.metrics();
+    let effort = {
+        let e = m.summary().control_effort_mean;
+        e.iter().sum::<f64>() / e.len().max(1) as f64
+    };
+    let f = m.formation();
+    let nan = f64::NAN;
+    Ok(CompareRow {
+        label: label.to_string(),
+        controller,
+        convergence_time: f.map_or(nan, |f| f.settling_time(c.band, |p| p.max_position_error)),
+        control_effort: effort,
+        error_bound: f.map_or(nan, |f| f.max_after(c.bound_after, |p| p.max_position_error)),
+        final_error: f.map_or(nan, |f| f.summary().position_error_final),
+        chattering: f.map_or([nan; 3], |f| f.command_variation_rate()),
+        limit_time_fraction: f.map_or(nan, |f| f.limit_time_fraction().iter().map(|(_, x)| *x).fold(0.0, f64::max)),
+        tick_wall_time_us: wall.as_secs_f64() * 1e6 / ticks.max(1) as f64,
+    })
+}
+
+const HEADER: [&str; 10] = [
+    "controller",
+    "kind",
+    "convergence time [s]",
+    "mean effort |a| [m/s^2]",
+    "error bound [m]",
+    "final error [m]",
+    "TV(V^c) [m/s/s]",
+    "TV(chi^c) [rad/s]",
+    "TV(gamma^c) [rad/s]",
+    "tick wall time [us]",
+];
+
+impl Comparison {
+    fn cells(&self) -> Vec<[String; 10]> {
+        let t = |x: f64| if x.is_nan() { "never".to_string() } else { format!("{x:.1}") };
+        self.rows
+            .iter()
+            .map(|r| {
+                [
+                    r.label.clone(),
+                    r.controller.clone(),
+                    t(r.convergence_time),
+                    format!("{:.3}", r.control_effort),
+                    format!("{:.2}", r.error_bound),
+                    format!("{:.2}", r.final_error),
+                    format!("{:.4}", r.chattering[0]),
+                    format!("{:.4}", r.chattering[1]),
+                    format!("{:.4}", r.chattering[2]),
+                    format!("{:.1}", r.tick_wall_time_us),
+                ]
+            })
+            .collect()
+    }
+
+    /// The definitions printed under every table.
+    pub fn legend(&self) -> String {
+        format!(
+            "convergence time: the time after which max_i |p_i - p_L - delta_i| stays below {} m (\"never\": still above at the end); \
+             effort: mean |realised acceleration|; error bound: max formation error for t >= {} s; \
+             TV: total variation of each command per second (chattering); tick wall time: per controller tick, this machine",
+            self.band, self.bound_after
+        )
+    }
+
+    /// CSV with a header line.
+    pub fn to_csv(&self) -> String {
+        let mut out = String::from(
+            "controller,kind,convergence_time_s,control_effort_mps2,error_bound_m,final_error_m,tv_speed,tv_heading,tv_path,tick_wall_time_us\n",
+        );
+        for r in &self.rows {
+            out.push_str(&format!(
+                "{},{},{},{},{},{},{},{},{},{}\n",
+                r.label,
+                r.controller,
+                r.convergence_time,
+                r.control_effort,
+                r.error_bound,
+                r.final_error,
+                r.chattering[0],
+                r.chattering[1],
+                r.chattering[2],
+                r.tick_wall_time_us
+            ));
+        }
+        out
+    }
+
+    /// A Markdown table with its legend.
+    pub fn to_markdown(&self) -> String {
+        let mut out = format!("| {} |\n|{}\n", HEADER.join(" | "), "---|".repeat(HEADER.len()));
+        for c in self.cells() {
+            out.push_str(&format!("| {} |\n", c.join(" | ")));
+        }
+        out.push_str(&format!("\n{}\n", self.legend()));
+        out
+    }
+
+    /// A fixed-width table for the terminal.
+    pub fn to_text(&self) -> String {
+        let cells = self.cells();
+        let widths: Vec<usize> = (0..HEADER.len())
+            .map(|k| cells.iter().map(|c| c[k].len()).chain([HEADER[k].len()]).max().unwrap_or(0))
+            .collect();
+        let line =
+            |c: &[String]| c.iter().zip(&widths).map(|(s, w)| format!("{s:>w$}")).collect::<Vec<_>>().join("  ") + "\n";
+        let mut out = line(&HEADER.map(String::from));
+        for c in &cells {
+            out.push_str(&line(c));
+        }
+        out
+    }
+}
