@@ -343,7 +343,7 @@ impl Simulation {
             min_distance: self.last_closest.map_or(f64::INFINITY, |c| c.distance),
             min_pair: self.last_closest.map_or([0, 0], |c| c.pair),
             sync_error: point.map_or(0.0, |p| p.sync_error),
-            formation_error: None,
+            formation_error: self.metrics.formation().and_then(|f| f.series().last()).map(|p| p.max_position_error),
             disturbance_error: self.samples.iter().filter_map(|s| s.disturbance_error).collect(),
             link_count: self.network.link_count(),
         };
