@@ -214,7 +214,7 @@ impl Controller<f64> for Dmpc {
             }
         };
         let z = Vec3::zeros();
-        self.base.finish(obs, &prep, requested, z, z, z, z, z)
+        self.base.finish(obs, &prep, requested, z, z, z, None, None)
     }
 
     fn actuation(output: &Self::Output) -> Actuation<f64> {

@@ -83,7 +83,7 @@ impl<T: Real> Controller<T> for ConsensusFormation<T> {
         let proportional = -dq * p.position_gain;
         let derivative = -dv * p.velocity_gain;
         let requested = proportional + derivative;
-        self.base.finish(obs, &prep, requested, proportional, derivative, Vec3::zeros(), Vec3::zeros(), Vec3::zeros())
+        self.base.finish(obs, &prep, requested, proportional, derivative, Vec3::zeros(), None, None)
     }
 
     fn actuation(output: &Self::Output) -> Actuation<T> {

@@ -71,7 +71,7 @@ impl<T: Real> Controller<T> for ImprovedSmc<T> {
         let requested = proportional + derivative + switching;
         let h = modified_hamiltonian(&e_v, &s);
         let hamiltonian = Vec3::new(h.total, h.kinetic, h.sliding);
-        self.base.finish(obs, &prep, requested, proportional, derivative, switching, s, hamiltonian)
+        self.base.finish(obs, &prep, requested, proportional, derivative, switching, Some(s), Some(hamiltonian))
     }
 
     fn actuation(output: &Self::Output) -> Actuation<T> {
@@ -121,7 +121,7 @@ mod tests {
             path_angle: 0.0,
         };
         let out = c.tick(&Observation { leader: Some(leader), ..Observation::alone(0.0, own) }, 0.1);
-        assert!((out.sliding_variable.y + 5.0).abs() < 1e-9);
+        assert!((out.sliding_variable.unwrap().y + 5.0).abs() < 1e-9);
         assert!(out.requested.y > 0.0);
         assert!(ImprovedSmc::new(ImprovedSmcParams { lambda: 0.0, ..p }).is_err());
     }

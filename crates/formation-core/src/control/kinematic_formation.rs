@@ -29,10 +29,10 @@ pub struct KinematicFormationCommand<T: Real> {
     pub derivative: Vec3<T>,
     /// switching term `-K_s sign(sigma)` (or its boundary layer) [m/s^2]
     pub switching: Vec3<T>,
-    /// sliding variable `sigma` (zero for CC) [m]
-    pub sliding_variable: Vec3<T>,
-    /// `[H_smc, 1/2 p^T p, U(sigma)]` of the drone's own errors (zero for CC)
-    pub hamiltonian: Vec3<T>,
+    /// sliding variable `sigma` (`None` for laws without one: CC, DMPC) [m]
+    pub sliding_variable: Option<Vec3<T>>,
+    /// `[H_smc, 1/2 p^T p, U(sigma)]` of the drone's own errors (`None` without `sigma`)
+    pub hamiltonian: Option<Vec3<T>>,
     /// position error `p_i - p_L^est - delta_i` [m]
     pub position_error: Vec3<T>,
     /// velocity error `v_i - v_L^est` [m/s]
@@ -50,8 +50,12 @@ impl<T: Real> KinematicFormationCommand<T> {
         sink("proportional", self.proportional);
         sink("derivative", self.derivative);
         sink("switching", self.switching);
-        sink("sliding_variable", self.sliding_variable);
-        sink("hamiltonian", self.hamiltonian);
+        if let Some(s) = self.sliding_variable {
+            sink("sliding_variable", s);
+        }
+        if let Some(h) = self.hamiltonian {
+            sink("hamiltonian", h);
+        }
         sink("position_error", self.position_error);
         sink("velocity_error", self.velocity_error);
     }
@@ -132,8 +136,8 @@ impl<T: Real> KinematicFormationBase<T> {
         proportional: Vec3<T>,
         derivative: Vec3<T>,
         switching: Vec3<T>,
-        sliding_variable: Vec3<T>,
-        hamiltonian: Vec3<T>,
+        sliding_variable: Option<Vec3<T>>,
+        hamiltonian: Option<Vec3<T>>,
     ) -> KinematicFormationCommand<T> {
         let mut flags = prepared.flags;
         let requested = if is_finite3(&requested) {
@@ -171,8 +175,8 @@ impl<T: Real> KinematicFormationBase<T> {
             proportional: Vec3::zeros(),
             derivative: Vec3::zeros(),
             switching: Vec3::zeros(),
-            sliding_variable: Vec3::zeros(),
-            hamiltonian: Vec3::zeros(),
+            sliding_variable: None,
+            hamiltonian: None,
             position_error: Vec3::zeros(),
             velocity_error: Vec3::zeros(),
             flags: TickFlags::default(),

@@ -119,7 +119,7 @@ impl<T: Real> Controller<T> for Pbsmc<T> {
         let derivative = damping + (requested - unscaled);
         let h = modified_hamiltonian(&e_v, &sigma);
         let hamiltonian = Vec3::new(h.total, h.kinetic, h.sliding);
-        self.base.finish(obs, &prep, requested, proportional, derivative, switching, sigma, hamiltonian)
+        self.base.finish(obs, &prep, requested, proportional, derivative, switching, Some(sigma), Some(hamiltonian))
     }
 
     fn actuation(output: &Self::Output) -> Actuation<T> {
@@ -179,7 +179,7 @@ mod tests {
             let t = k as f64 * dt;
             let obs = Observation { leader: Some(leader(t)), ..Observation::alone(t, own(p, v, chi, g)) };
             let out = c.tick(&obs, dt);
-            hs.push(out.hamiltonian.x);
+            hs.push(out.hamiltonian.unwrap().x);
             errs.push(out.position_error.norm());
             let Actuation::SpeedHeadingPath(u) = out.actuation else { panic!() };
             if let Some(l) = last {
