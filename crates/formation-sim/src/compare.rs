@@ -194,7 +194,7 @@ const HEADER: [&str; 10] = [
     "controller",
     "kind",
     "convergence time [s]",
-    "mean effort |a| [m/s^2]",
+    "mean effort norm(a) [m/s^2]",
     "error bound [m]",
     "final error [m]",
     "TV(V^c) [m/s/s]",
