@@ -129,7 +129,9 @@ fn unbounded_the_sampled_barrier_catapults_at_100_hz_and_holds_at_2_khz() {
     // period near the barrier throws a drone away (the run stops as diverged); at 2 kHz the
     // separation holds
     let mut scenario = load("p0_head_on");
-    let formation_sim::scenario::ControllerConfig::CollisionFreeFormation(c) = &mut scenario.controller;
+    let formation_sim::scenario::ControllerConfig::CollisionFreeFormation(c) = &mut scenario.controller else {
+        panic!("p0_head_on runs the P0 controller")
+    };
     c.max_force = 1e9;
     let mut sim = formation_sim::Simulation::new(scenario.clone(), "<test>", Default::default()).unwrap();
     let err = sim.run(&mut |_, _| {}).expect_err("the 100 Hz unbounded barrier should diverge");

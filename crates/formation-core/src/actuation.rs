@@ -18,6 +18,8 @@ pub enum Actuation<T: Real> {
         /// body torques [N m]
         torque: Vec3<T>,
     },
+    /// P1: commanded `[V^c, chi^c, gamma^c]` of the kinematic fixed-wing [m/s, rad, rad]
+    SpeedHeadingPath(Vec3<T>),
 }
 
 /// The kind of an [`Actuation`], for compatibility checks.
@@ -29,6 +31,8 @@ pub enum ActuationKind {
     WindAxisForce,
     /// [`Actuation::ThrustTorque`]
     ThrustTorque,
+    /// [`Actuation::SpeedHeadingPath`]
+    SpeedHeadingPath,
 }
 
 impl<T: Real> Actuation<T> {
@@ -38,6 +42,7 @@ impl<T: Real> Actuation<T> {
             Actuation::Force(_) => ActuationKind::Force,
             Actuation::WindAxisForce(_) => ActuationKind::WindAxisForce,
             Actuation::ThrustTorque { .. } => ActuationKind::ThrustTorque,
+            Actuation::SpeedHeadingPath(_) => ActuationKind::SpeedHeadingPath,
         }
     }
 
@@ -45,7 +50,7 @@ impl<T: Real> Actuation<T> {
     /// for [`Actuation::ThrustTorque`] the torque [N m].
     pub fn as_vec3(&self) -> Vec3<T> {
         match self {
-            Actuation::Force(f) | Actuation::WindAxisForce(f) => *f,
+            Actuation::Force(f) | Actuation::WindAxisForce(f) | Actuation::SpeedHeadingPath(f) => *f,
             Actuation::ThrustTorque { torque, .. } => *torque,
         }
     }

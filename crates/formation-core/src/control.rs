@@ -3,13 +3,22 @@
 pub mod attitude_loop;
 pub mod cascade_pid;
 pub mod collision_free_formation;
+pub mod consensus_formation;
 pub mod delay_synchronization;
+pub mod improved_smc;
+pub mod kinematic_formation;
+pub mod pbsmc;
 pub mod pid;
+pub mod port_hamiltonian;
 
 pub use attitude_loop::{AttitudeLoop, AttitudeLoopParams};
 pub use cascade_pid::{CascadeCommand, CascadePid, CascadePidParams};
 pub use collision_free_formation::{
     CollisionFreeFormation, CollisionFreeFormationParams, DisturbanceSign, FormationCommand, SaturationScope,
 };
+pub use consensus_formation::{ConsensusFormation, ConsensusFormationParams};
 pub use delay_synchronization::{DelaySyncCommand, DelaySynchronization, DelaySynchronizationParams};
+pub use improved_smc::{ImprovedSmc, ImprovedSmcParams};
+pub use kinematic_formation::{KinematicFormationBase, KinematicFormationCommand, Prepared};
+pub use pbsmc::{Pbsmc, PbsmcParams};
 pub use pid::{Pid3, PidParams, PidTerms};

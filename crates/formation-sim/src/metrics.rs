@@ -1,6 +1,7 @@
 //! What a run is judged by, computed on the true states every control period.
 
 pub mod delay_sweep;
+pub mod formation_error;
 pub mod pairwise;
 pub mod run_metrics;
 pub mod step_response;
@@ -8,6 +9,7 @@ pub mod sync_error;
 pub mod tracking;
 
 pub use delay_sweep::{SweepPoint, delay_sweep, first_unstable};
+pub use formation_error::{FormationMetrics, FormationPoint, FormationSample, FormationSummary};
 pub use pairwise::{ClosestPair, closest_pair};
 pub use run_metrics::{RunMetrics, RunMetricsSummary, SeriesPoint};
 pub use step_response::{StepResponse, step_response};

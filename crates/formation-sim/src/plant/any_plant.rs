@@ -2,7 +2,10 @@
 
 use formation_core::{Actuation, OwnState, Vec3};
 
-use super::{DoubleIntegrator, Environment, FixedWingPointMass, Plant, PlantFault, Quadrotor, Swarm};
+use super::{
+    DoubleIntegrator, Environment, FixedWingPointMass, KinematicFixedWing, LimitActivity, Plant, PlantFault, Quadrotor,
+    Swarm,
+};
 use crate::scenario::{PlantConfig, Scenario};
 
 /// Every plant the scenarios can name.
@@ -14,6 +17,8 @@ pub enum AnyPlant {
     DoubleIntegrator(Swarm<DoubleIntegrator>),
     /// P2, P4: quadrotor rigid bodies
     Quadrotor(Swarm<Quadrotor>),
+    /// P1's kinematic fixed-wing with lags and Table 1 limits
+    Kinematic(Swarm<KinematicFixedWing>),
 }
 
 impl AnyPlant {
@@ -46,6 +51,16 @@ impl AnyPlant {
             PlantConfig::Quadrotor(c) => {
                 AnyPlant::Quadrotor(Swarm::new(s.agents.iter().map(|a| c.quadrotor(a)).collect()))
             }
+            PlantConfig::KinematicFixedWing(limits) => AnyPlant::Kinematic(Swarm::new(
+                s.agents
+                    .iter()
+                    .map(|a| KinematicFixedWing {
+                        limits: *limits,
+                        position: a.initial_position(),
+                        kinematics: a.initial_kinematics(),
+                    })
+                    .collect(),
+            )),
         }
     }
 }
@@ -56,6 +71,7 @@ macro_rules! each {
             AnyPlant::FixedWing($p) => $e,
             AnyPlant::DoubleIntegrator($p) => $e,
             AnyPlant::Quadrotor($p) => $e,
+            AnyPlant::Kinematic($p) => $e,
         }
     };
 }
@@ -84,5 +100,15 @@ impl Plant for AnyPlant {
     }
     fn name(&self) -> &'static str {
         each!(self, p => p.name())
+    }
+    fn limit_activity<E: Environment>(
+        &self,
+        t: f64,
+        x: &[f64],
+        i: usize,
+        input: &Actuation<f64>,
+        env: &E,
+    ) -> Option<LimitActivity> {
+        each!(self, p => p.limit_activity(t, x, i, input, env))
     }
 }

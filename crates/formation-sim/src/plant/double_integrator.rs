@@ -23,8 +23,11 @@ impl DoubleIntegrator {
     fn force_of(input: &Actuation<f64>) -> Vec3<f64> {
         match input {
             Actuation::Force(f) => *f,
-            // a wind-axis force has no frame without the airframe model: refused at validation
-            Actuation::WindAxisForce(_) | Actuation::ThrustTorque { .. } => Vec3::zeros(),
+            // a wind-axis force, a kinematic command or thrust and torques have no meaning without
+            // their airframe model: refused at validation
+            Actuation::WindAxisForce(_) | Actuation::SpeedHeadingPath(_) | Actuation::ThrustTorque { .. } => {
+                Vec3::zeros()
+            }
         }
     }
 }

@@ -47,7 +47,7 @@ impl FixedWingPointMass {
             },
             Actuation::Force(f) => (*f, 0.0),
             // refused at validation for this plant
-            Actuation::ThrustTorque { .. } => (Vec3::zeros(), 0.0),
+            Actuation::SpeedHeadingPath(_) | Actuation::ThrustTorque { .. } => (Vec3::zeros(), 0.0),
         }
     }
 }

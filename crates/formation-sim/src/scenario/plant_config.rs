@@ -1,12 +1,12 @@
 //! The `[plant.<kind>]` section: which vehicle model the simulator integrates.
 
-use formation_core::model::FixedWingParams;
+use formation_core::model::{FixedWingParams, KinematicLimits};
 use serde::{Deserialize, Serialize};
 
 use super::simulation_settings::positive;
 use crate::ConfigError;
 
-/// The plant, as `[plant.fixed_wing_point_mass]` or `[plant.double_integrator]`.
+/// The plant, as `[plant.fixed_wing_point_mass]`, `[plant.double_integrator]` or `[plant.kinematic_fixed_wing]`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum PlantConfig {
@@ -16,6 +16,9 @@ pub enum PlantConfig {
     DoubleIntegrator(DoubleIntegratorConfig),
     /// P2, P4: quadrotor rigid body (input: thrust and body torques)
     Quadrotor(super::quadrotor_config::QuadrotorConfig),
+    /// P1's kinematic fixed-wing: lags `k_V, k_chi, k_gamma` and Table 1 limits
+    /// (input: `[V^c, chi^c, gamma^c]`; the world's forces act as input disturbances)
+    KinematicFixedWing(KinematicLimits<f64>),
 }
 
 /// Airframe shared by all fixed-wing agents (their masses are per agent).
@@ -100,6 +103,9 @@ impl PlantConfig {
             }
             PlantConfig::DoubleIntegrator(c) => positive("double_integrator.max_speed", c.max_speed),
             PlantConfig::Quadrotor(c) => c.validate().map_err(|e| e.within("quadrotor")),
+            PlantConfig::KinematicFixedWing(l) => l
+                .validate()
+                .map_err(|e| ConfigError::new(format!("kinematic_fixed_wing.{}", e.parameter()), e.to_string())),
         }
     }
 
@@ -109,6 +115,7 @@ impl PlantConfig {
             PlantConfig::FixedWingPointMass(_) => "fixed_wing_point_mass",
             PlantConfig::DoubleIntegrator(_) => "double_integrator",
             PlantConfig::Quadrotor(_) => "quadrotor",
+            PlantConfig::KinematicFixedWing(_) => "kinematic_fixed_wing",
         }
     }
 }
