@@ -31,6 +31,9 @@ pub enum SimError {
         /// why
         reason: String,
     },
+    /// commands given to `step_with` that the plant cannot take
+    #[error("invalid commands: {0}")]
+    Commands(String),
     /// the log could not be written
     #[error(transparent)]
     Record(#[from] RecordError),

@@ -23,5 +23,5 @@ pub mod world;
 pub use config_error::ConfigError;
 pub use error::SimError;
 pub use scenario::{Scenario, ScenarioError};
-pub use simulation::{RunOptions, Simulation};
+pub use simulation::{AgentObservation, RunOptions, Simulation};
 pub use summary::Summary;

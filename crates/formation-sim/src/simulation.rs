@@ -54,6 +54,21 @@ pub struct Simulation {
     log: Option<PathBuf>,
     recorder: Option<Recorder>,
     last_closest: Option<ClosestPair>,
+    /// the step whose broadcast is done (an observation taken before `step` sends it early)
+    broadcast_step: Option<u64>,
+}
+
+/// What drone `i` observes at the current time, owned (see [`Simulation::observation`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct AgentObservation {
+    /// time [s]
+    pub time: f64,
+    /// own navigation state
+    pub own: OwnState<f64>,
+    /// the messages that reached it, delayed, with the link weights
+    pub received: Vec<Received<f64>>,
+    /// the neighbours its own sensors see
+    pub sensed: Vec<SensedNeighbour<f64>>,
 }
 
 impl Simulation {
@@ -111,6 +126,7 @@ impl Simulation {
             log: options.log,
             recorder: None,
             last_closest: None,
+            broadcast_step: None,
         })
     }
 
@@ -149,22 +165,64 @@ impl Simulation {
         &self.metrics
     }
 
+    /// The inputs applied over the last control period, one per drone.
+    pub fn commands(&self) -> &[Actuation<f64>] {
+        &self.inputs
+    }
+
+    /// The observers' disturbance estimates [N] at the start of the last control period.
+    pub fn disturbance_estimates(&self) -> &[Option<Vec3<f64>>] {
+        &self.estimates
+    }
+
+    /// What drone `i`'s controller would observe at the current time: the same messages and
+    /// readings `step` hands it next. `None` when there is no drone `i`.
+    pub fn observation(&mut self, i: usize) -> Option<AgentObservation> {
+        if i >= self.controllers.len() {
+            return None;
+        }
+        let t = self.time();
+        self.broadcast(t);
+        self.network.receive(t, i, &mut self.received);
+        self.sense_neighbours(i);
+        Some(AgentObservation {
+            time: t,
+            own: self.own[i],
+            received: self.received.clone(),
+            sensed: self.sensed.clone(),
+        })
+    }
+
     /// Advances one control period.
     pub fn step(&mut self) -> Result<(), SimError> {
+        self.step_with(None)
+    }
+
+    /// Advances one control period; with `commands` (one per drone, finite) they replace the on-board controllers' outputs and go to the same plant.
+    /// The controllers are then not ticked: their observers and states stay as they were.
+    pub fn step_with(&mut self, commands: Option<&[Actuation<f64>]>) -> Result<(), SimError> {
         let t = self.time();
         let n = self.controllers.len();
-        for i in 0..n {
-            self.own[i] = self.plant.own_state(&self.x, i);
-            self.positions[i] = self.own[i].position;
-            self.velocities[i] = self.own[i].velocity;
-            let mut m = Message::new(i as u16, t, self.own[i].position, self.own[i].velocity);
-            m.shared = self.controllers[i].shared(&self.own[i]);
-            self.messages[i] = m;
+        if let Some(c) = commands {
+            if c.len() != n {
+                return Err(SimError::Commands(format!("{} commands given for {n} agents", c.len())));
+            }
+            if let Some(i) = c.iter().position(|a| !a.as_vec3().iter().all(|x| x.is_finite())) {
+                return Err(SimError::Commands(format!("the command of agent {i} is not finite")));
+            }
         }
-        self.network.broadcast(t, &self.messages);
-        self.world.advance_to(t);
+        self.broadcast(t);
         for i in 0..n {
             self.estimates[i] = self.controllers[i].disturbance_estimate();
+            if let Some(c) = commands {
+                let tick = &mut self.ticks[i];
+                tick.actuation = Some(c[i]);
+                tick.flags = Default::default();
+                tick.effort = c[i].as_vec3().norm();
+                tick.terms.iter_mut().for_each(|v| *v = [0.0; 3]);
+                self.inputs[i] = c[i];
+                continue;
+            }
             self.network.receive(t, i, &mut self.received);
             self.sense_neighbours(i);
             let observation = Observation {
@@ -180,6 +238,30 @@ impl Simulation {
                 self.inputs[i] = a;
             }
         }
+        self.finish_step(t)
+    }
+
+    /// Reads every drone's state and broadcasts its message at `t`, once per step.
+    fn broadcast(&mut self, t: f64) {
+        if self.broadcast_step == Some(self.step) {
+            return;
+        }
+        self.broadcast_step = Some(self.step);
+        let n = self.controllers.len();
+        for i in 0..n {
+            self.own[i] = self.plant.own_state(&self.x, i);
+            self.positions[i] = self.own[i].position;
+            self.velocities[i] = self.own[i].velocity;
+            let mut m = Message::new(i as u16, t, self.own[i].position, self.own[i].velocity);
+            m.shared = self.controllers[i].shared(&self.own[i]);
+            self.messages[i] = m;
+        }
+        self.network.broadcast(t, &self.messages);
+        self.world.advance_to(t);
+    }
+
+    /// Metrics, log and integration of the step that started at `t`.
+    fn finish_step(&mut self, t: f64) -> Result<(), SimError> {
         self.sample_metrics(t);
         if self.log.is_some() && self.step.is_multiple_of(self.record_every) {
             self.record_frame(t)?;
@@ -308,5 +390,47 @@ impl Simulation {
             r.write(&Frame { time: t, agents, metrics })?;
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn p0() -> Scenario {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/p0_collision_free_formation.toml");
+        Scenario::from_file(path).expect("the shipped P0 scenario loads")
+    }
+
+    #[test]
+    fn commands_from_outside_drive_the_same_plant() {
+        let mut native = Simulation::new(p0(), "p0", RunOptions::default()).expect("builds");
+        let mut driven = Simulation::new(p0(), "p0", RunOptions::default()).expect("builds");
+        for _ in 0..50 {
+            native.step().expect("steps");
+            let commands = native.commands().to_vec();
+            driven.step_with(Some(&commands)).expect("steps");
+            assert_eq!(native.state(), driven.state());
+        }
+        assert!(driven.step_with(Some(&native.commands()[1..])).is_err());
+        let mut bad = native.commands().to_vec();
+        bad[3] = Actuation::WindAxisForce(Vec3::new(f64::NAN, 0.0, 0.0));
+        assert!(matches!(driven.step_with(Some(&bad)), Err(SimError::Commands(_))));
+    }
+
+    #[test]
+    fn an_observation_is_what_the_controller_then_sees() {
+        let mut a = Simulation::new(p0(), "p0", RunOptions::default()).expect("builds");
+        let mut b = Simulation::new(p0(), "p0", RunOptions::default()).expect("builds");
+        for _ in 0..30 {
+            let seen = a.observation(5).expect("agent 5 exists");
+            assert_eq!(seen.time, a.time());
+            assert_eq!(seen.own.position, a.own_state(5).position);
+            a.step().expect("steps");
+            b.step().expect("steps");
+            assert_eq!(a.state(), b.state(), "observing must not change the run");
+        }
+        assert!(!a.observation(5).expect("exists").received.is_empty());
+        assert!(a.observation(10).is_none());
     }
 }
