@@ -1,0 +1,154 @@
+"""formation: distributed drone-formation control, the Rust simulator and controller blocks from Python.
+
+Load a scenario, run it or step it, get numpy arrays back::
+
+    import formation
+    scenario = formation.Scenario.shipped("p0_collision_free_formation")
+    result = formation.run(scenario, seed=7, duration=20.0)
+    result.positions.shape         # (T, N, 3)
+    result.metrics["min_distance"] # the run's metrics, as in summary.json
+
+Everything runs in Rust (``formation._formation``); this module only re-exports it and
+wraps the raw results in small classes. Errors are :class:`FormationError` subclasses
+with the messages of the ``formation`` command line.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass, field
+from typing import Any, Dict, List, Optional, Union
+
+import numpy as np
+
+from . import _formation
+from ._formation import (
+    AntiWindup,
+    BarrierPotential,
+    CommandError,
+    Eso,
+    FormationError,
+    LogError,
+    ParameterError,
+    Scenario,
+    ScenarioError,
+    Simulation,
+    SimulationError,
+    saturate_norm,
+    scenarios,
+    shipped_scenario_text,
+    velocity_consensus,
+)
+
+__version__: str = _formation.__version__
+
+__all__ = [
+    "AntiWindup",
+    "BarrierPotential",
+    "CommandError",
+    "Eso",
+    "FormationError",
+    "Log",
+    "LogError",
+    "ParameterError",
+    "RunResult",
+    "Scenario",
+    "ScenarioError",
+    "Simulation",
+    "SimulationError",
+    "read_log",
+    "run",
+    "saturate_norm",
+    "scenarios",
+    "shipped_scenario_text",
+    "velocity_consensus",
+]
+
+
+@dataclass(frozen=True)
+class RunResult:
+    """The outcome of :func:`run`: sampled trajectories, the metric series, metrics and claims.
+
+    Row ``k`` of the trajectories is the state at ``times[k]`` and the command applied
+    over ``[times[k], times[k] + control_period)``.
+    """
+
+    #: sample times [s], shape (T,)
+    times: np.ndarray
+    #: positions [m], shape (T, N, 3)
+    positions: np.ndarray
+    #: velocities [m/s], shape (T, N, 3)
+    velocities: np.ndarray
+    #: applied commands in the plant's units, shape (T, N, 3)
+    commands: np.ndarray
+    #: observer disturbance estimates [N] (NaN without observer), shape (T, N, 3)
+    disturbance_estimates: np.ndarray
+    #: every control period: ``time``, ``min_distance``, ``sync_error``, ``disturbance_error``, each (S,)
+    series: Dict[str, np.ndarray]
+    #: the whole summary, as ``summary.json`` holds it
+    summary: Dict[str, Any]
+    #: the run's metrics (``summary["metrics"]``)
+    metrics: Dict[str, Any] = field(init=False)
+    #: the scenario's claims with ``measured``, ``bound``, ``comparison`` and ``pass``
+    claims: List[Dict[str, Any]] = field(init=False)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "metrics", self.summary["metrics"])
+        object.__setattr__(self, "claims", self.summary["claims"])
+
+    @property
+    def all_claims_hold(self) -> bool:
+        """True when every claim of the scenario holds on this run."""
+        return all(c["pass"] for c in self.claims)
+
+
+def run(
+    scenario: Scenario,
+    *,
+    seed: Optional[int] = None,
+    duration: Optional[float] = None,
+    record_every: int = 1,
+    log: Union[str, os.PathLike, None] = None,
+) -> RunResult:
+    """Runs ``scenario`` to its end in Rust, with the GIL released.
+
+    ``seed`` and ``duration`` override the scenario's; trajectories are sampled every
+    ``record_every`` control periods; ``log`` writes the MCAP recording there, as
+    ``formation run`` does. Raises :class:`ScenarioError` for refused overrides and
+    :class:`SimulationError` when the run diverges.
+    """
+    raw = _formation.run(scenario, seed=seed, duration=duration, record_every=record_every, log=log)
+    return RunResult(**raw)
+
+
+@dataclass(frozen=True)
+class Log:
+    """A recording read back by :func:`read_log`: ``/swarm/state`` and ``/metrics`` as arrays."""
+
+    #: frame times [s], shape (T,)
+    times: np.ndarray
+    #: shape (T, N, 3) each
+    positions: np.ndarray
+    velocities: np.ndarray
+    attitudes: np.ndarray
+    commands: np.ndarray
+    disturbances: np.ndarray
+    disturbance_estimates: np.ndarray
+    #: shape (T, N) each
+    saturated: np.ndarray
+    non_finite_input: np.ndarray
+    barrier_breached: np.ndarray
+    #: the command breakdown, {term name: (T, N, 3)}
+    terms: Dict[str, np.ndarray]
+    #: ``time``, ``min_distance``, ``sync_error``, ``formation_error`` of ``/metrics``, each (M,)
+    metrics: Dict[str, np.ndarray]
+    #: the ``/meta`` message (scenario, seed, agents, controller, plant ...), if any
+    meta: Optional[Dict[str, Any]]
+
+
+def read_log(path: Union[str, os.PathLike]) -> Log:
+    """Reads an MCAP recording of ``formation run`` into numpy arrays (no Python dependency).
+
+    Raises :class:`LogError` when the file is missing, not MCAP, or not a formation recording.
+    """
+    return Log(**_formation.read_log(os.fspath(path)))

@@ -1,0 +1,208 @@
+"""Type stubs of the native module ``formation._formation`` (re-exported by ``formation``)."""
+
+import os
+from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+
+_Vec3 = Union[Sequence[float], npt.NDArray[np.float64]]
+_Path = Union[str, os.PathLike]
+
+class FormationError(Exception):
+    """Base class of every error of ``formation``."""
+
+class ScenarioError(FormationError):
+    """A scenario that cannot be used; the message is the CLI's (``file:line:column: `key`: why``)."""
+
+    file: Optional[str]
+    key: Optional[str]
+    line: Optional[int]
+    column: Optional[int]
+
+class SimulationError(FormationError):
+    """A run that cannot be built or went wrong (diverged, integration failed, log not written)."""
+
+class CommandError(FormationError):
+    """Commands given to ``Simulation.step`` that cannot be applied."""
+
+class ParameterError(FormationError):
+    """Parameters refused by a controller block's constructor."""
+
+class LogError(FormationError):
+    """An MCAP log that cannot be read."""
+
+class Scenario:
+    """A validated scenario: what to simulate, with what, and which claims to check."""
+
+    def __init__(self, d: Dict[str, Any]) -> None: ...
+    @staticmethod
+    def from_file(path: _Path) -> Scenario:
+        """Reads and validates the scenario file at ``path``."""
+    @staticmethod
+    def from_toml(text: str, *, name: str = "<string>") -> Scenario:
+        """Parses and validates scenario ``text``; ``name`` stands for the file in errors."""
+    @staticmethod
+    def from_dict(d: Dict[str, Any]) -> Scenario:
+        """Builds and validates a scenario from a dict shaped like the TOML file."""
+    @staticmethod
+    def shipped(name: str) -> Scenario:
+        """Loads a shipped scenario by name; see ``scenarios()``."""
+    def to_dict(self) -> Dict[str, Any]:
+        """The scenario as a dict of plain values (round-trips through ``from_dict``)."""
+    def to_toml(self) -> str:
+        """The scenario as TOML text (round-trips through ``from_toml``)."""
+    def replace(self, *, seed: Optional[int] = None, duration: Optional[float] = None) -> Scenario:
+        """The same scenario with another seed and/or duration, validated."""
+    @property
+    def name(self) -> str:
+        """Short name, used for output folders."""
+    @property
+    def description(self) -> str:
+        """One-line description."""
+    @property
+    def paper(self) -> Optional[str]:
+        """The paper reproduced, if any."""
+    @property
+    def source(self) -> str:
+        """A file path, ``"<string>"`` or ``"<dict>"``."""
+    @property
+    def agent_count(self) -> int:
+        """Number of drones."""
+    @property
+    def duration(self) -> float:
+        """Simulated time [s]."""
+    @property
+    def control_period(self) -> float:
+        """Control period [s]."""
+    @property
+    def seed(self) -> int:
+        """Seed of every random stream."""
+    def __eq__(self, other: object) -> bool: ...
+
+def scenarios() -> List[str]:
+    """The names of the shipped scenarios."""
+
+def shipped_scenario_text(name: str) -> str:
+    """The TOML text of a shipped scenario, comments included."""
+
+def run(
+    scenario: Scenario,
+    *,
+    seed: Optional[int] = None,
+    duration: Optional[float] = None,
+    record_every: int = 1,
+    log: Optional[_Path] = None,
+) -> Dict[str, Any]:
+    """Runs ``scenario`` to its end; the raw dict that ``formation.run`` wraps."""
+
+class Simulation:
+    """A simulation stepped from Python, gym-like."""
+
+    def __init__(
+        self,
+        scenario: Scenario,
+        *,
+        seed: Optional[int] = None,
+        duration: Optional[float] = None,
+        log: Optional[_Path] = None,
+    ) -> None: ...
+    def step(self, n: int = 1, *, commands: Optional[npt.ArrayLike] = None) -> float:
+        """Advances ``n`` periods with the on-board controllers, or one period with the (N, 3)
+        ``commands`` in their place; returns the simulated time [s]."""
+    def observation(self, i: int) -> Dict[str, Any]:
+        """What drone ``i`` observes now: own state, received messages, sensed neighbours."""
+    def state(self) -> npt.NDArray[np.float64]:
+        """The plant's whole state vector."""
+    def positions(self) -> npt.NDArray[np.float64]:
+        """Positions [m], shape (N, 3)."""
+    def velocities(self) -> npt.NDArray[np.float64]:
+        """Velocities [m/s], shape (N, 3)."""
+    def commands(self) -> npt.NDArray[np.float64]:
+        """The commands applied over the last period, shape (N, 3)."""
+    def disturbance_estimates(self) -> npt.NDArray[np.float64]:
+        """The observers' disturbance estimates [N], shape (N, 3)."""
+    def summary(self) -> Dict[str, Any]:
+        """Closes the log and returns the summary so far; the simulation ends."""
+    @property
+    def time(self) -> float:
+        """Simulated time [s]."""
+    @property
+    def agent_count(self) -> int:
+        """Number of drones."""
+    @property
+    def steps_done(self) -> int:
+        """Control periods done."""
+    @property
+    def steps_total(self) -> int:
+        """Control periods of the whole scenario."""
+    @property
+    def finished(self) -> bool:
+        """True once the scenario's duration is reached."""
+
+class Eso:
+    """P0's extended state observer of position, velocity and force disturbance."""
+
+    def __init__(
+        self,
+        mass: float,
+        *,
+        delta: float = 0.2,
+        l: Tuple[float, float, float] = (2.0, 0.1, 0.1),
+        gain_form: str = "high_gain",
+    ) -> None: ...
+    def update(self, position: _Vec3, acceleration: _Vec3, dt: float) -> bool:
+        """Advances the estimates by ``dt``; False (estimates kept) on a non-finite input."""
+    def reset(self, position: _Vec3, velocity: _Vec3, disturbance: Optional[_Vec3] = None) -> None:
+        """Sets the estimates."""
+    @property
+    def position(self) -> npt.NDArray[np.float64]:
+        """Position estimate [m]."""
+    @property
+    def velocity(self) -> npt.NDArray[np.float64]:
+        """Velocity estimate [m/s]."""
+    @property
+    def disturbance(self) -> npt.NDArray[np.float64]:
+        """Disturbance estimate [N]."""
+    @property
+    def gains(self) -> Tuple[float, float, float]:
+        """The effective per-axis gains (k1, k2, k3)."""
+
+class BarrierPotential:
+    """P0's barrier potential ``Ka / (|p_ij|^2 - d^2)^2``."""
+
+    def __init__(self, *, gain: float = 1.0, safety_distance: float = 10.0) -> None: ...
+    def value(self, p_ij: _Vec3) -> float:
+        """The potential; the largest float at and beyond the barrier."""
+    def gradient(self, p_ij: _Vec3) -> Tuple[npt.NDArray[np.float64], bool]:
+        """``(gradient, breached)``, finite everywhere."""
+    def cutoff_distance(self, tolerance: float) -> float:
+        """The distance beyond which the gradient's norm is below ``tolerance`` [m]."""
+
+class AntiWindup:
+    """P0's anti-windup compensator."""
+
+    def __init__(
+        self, *, gain: float = 0.5, initial: Tuple[float, float, float] = (1.0, 1.0, 1.0), floor: float = 1e-3
+    ) -> None: ...
+    def update(self, velocity: _Vec3, deficiency: _Vec3, dt: float) -> bool:
+        """Advances the state by ``dt``; False (state kept) on a non-finite input."""
+    @property
+    def state(self) -> npt.NDArray[np.float64]:
+        """The state xi [N]."""
+    @property
+    def compensation(self) -> npt.NDArray[np.float64]:
+        """The compensation k1 xi [N]."""
+
+def saturate_norm(u: _Vec3, max_norm: float) -> Tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], bool]:
+    """``(output, deficiency, saturated)`` of the norm saturation of ``u`` at ``max_norm``."""
+
+def velocity_consensus(
+    own_velocity: _Vec3, velocities: Sequence[_Vec3], weights: Sequence[float]
+) -> Tuple[npt.NDArray[np.float64], int]:
+    """``(force, skipped)`` of P0's delayed velocity consensus."""
+
+def read_log(path: _Path) -> Dict[str, Any]:
+    """A recording's arrays; the raw dict that ``formation.read_log`` wraps."""

@@ -1,0 +1,99 @@
+//! Python objects to and from TOML values, and 3-vectors from Python sequences.
+
+use formation_core::Vec3;
+use pyo3::exceptions::{PyTypeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
+
+/// Deepest nesting accepted from Python (a guard against self-referencing containers).
+const MAX_DEPTH: usize = 64;
+
+/// A Python dict/list/str/int/float/bool tree as a TOML value; `path` names it in errors.
+pub fn to_toml(obj: &Bound<'_, PyAny>, path: &str, depth: usize) -> PyResult<toml::Value> {
+    if depth > MAX_DEPTH {
+        return Err(PyValueError::new_err(format!("`{path}`: nested too deeply")));
+    }
+    let key_of = |k: &str| if path.is_empty() { k.to_string() } else { format!("{path}.{k}") };
+    if obj.is_instance_of::<PyBool>() {
+        return Ok(toml::Value::Boolean(obj.extract()?));
+    }
+    if obj.is_instance_of::<PyInt>() {
+        let i: i64 =
+            obj.extract().map_err(|_| PyValueError::new_err(format!("`{path}`: integer out of the 64-bit range")))?;
+        return Ok(toml::Value::Integer(i));
+    }
+    if obj.is_instance_of::<PyFloat>() {
+        return Ok(toml::Value::Float(obj.extract()?));
+    }
+    if obj.is_instance_of::<PyString>() {
+        return Ok(toml::Value::String(obj.extract()?));
+    }
+    if let Ok(d) = obj.cast::<PyDict>() {
+        let mut table = toml::Table::new();
+        for (k, v) in d.iter() {
+            let Ok(k) = k.extract::<String>() else {
+                return Err(PyTypeError::new_err(format!("`{path}`: keys must be strings, not {}", k.get_type())));
+            };
+            if v.is_none() {
+                continue; // an absent optional value
+            }
+            let value = to_toml(&v, &key_of(&k), depth + 1)?;
+            table.insert(k, value);
+        }
+        return Ok(toml::Value::Table(table));
+    }
+    if obj.is_instance_of::<PyList>() || obj.is_instance_of::<PyTuple>() || obj.hasattr("tolist")? {
+        let items = if obj.hasattr("tolist")? && !obj.is_instance_of::<PyList>() {
+            obj.call_method0("tolist")?
+        } else {
+            obj.clone()
+        };
+        if !(items.is_instance_of::<PyList>() || items.is_instance_of::<PyTuple>()) {
+            // a numpy scalar: its tolist() is a Python number
+            return to_toml(&items, path, depth + 1);
+        }
+        let mut array = Vec::new();
+        for (i, v) in items.try_iter()?.enumerate() {
+            array.push(to_toml(&v?, &format!("{path}[{i}]"), depth + 1)?);
+        }
+        return Ok(toml::Value::Array(array));
+    }
+    Err(PyTypeError::new_err(format!("`{path}`: cannot use a {} in a scenario", obj.get_type())))
+}
+
+/// A TOML value as plain Python objects (dict, list, str, int, float, bool).
+pub fn from_toml<'py>(py: Python<'py>, v: &toml::Value) -> PyResult<Bound<'py, PyAny>> {
+    Ok(match v {
+        toml::Value::String(s) => s.into_pyobject(py)?.into_any(),
+        toml::Value::Integer(i) => i.into_pyobject(py)?.into_any(),
+        toml::Value::Float(f) => f.into_pyobject(py)?.into_any(),
+        toml::Value::Boolean(b) => b.into_pyobject(py)?.to_owned().into_any(),
+        toml::Value::Datetime(d) => d.to_string().into_pyobject(py)?.into_any(),
+        toml::Value::Array(a) => {
+            let list = PyList::empty(py);
+            for x in a {
+                list.append(from_toml(py, x)?)?;
+            }
+            list.into_any()
+        }
+        toml::Value::Table(t) => {
+            let dict = PyDict::new(py);
+            for (k, x) in t {
+                dict.set_item(k, from_toml(py, x)?)?;
+            }
+            dict.into_any()
+        }
+    })
+}
+
+/// A 3-vector from any sequence of three numbers (list, tuple, numpy array).
+pub fn vec3(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vec3<f64>> {
+    let v: Vec<f64> = obj
+        .extract()
+        .or_else(|_| obj.call_method0("tolist").and_then(|l| l.extract()))
+        .map_err(|_| PyTypeError::new_err(format!("`{name}` must be a sequence of 3 numbers")))?;
+    match v.as_slice() {
+        [x, y, z] => Ok(Vec3::new(*x, *y, *z)),
+        _ => Err(PyValueError::new_err(format!("`{name}` must have 3 components, not {}", v.len()))),
+    }
+}

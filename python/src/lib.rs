@@ -1,0 +1,43 @@
+//! `formation._formation`: the native module of the `formation` Python package.
+//!
+//! A thin layer: scenarios, runs and stepping over `formation_sim::Simulation`, the
+//! `formation_core` blocks one by one, and the MCAP log reader. Rust errors become the
+//! exceptions below; no input reaches a panic.
+
+use pyo3::prelude::*;
+
+mod blocks;
+mod convert;
+mod errors;
+mod log;
+mod scenario;
+mod sim;
+
+mod shipped {
+    include!(concat!(env!("OUT_DIR"), "/shipped.rs"));
+}
+
+/// The native module; `formation/__init__.py` re-exports it.
+#[pymodule]
+fn _formation(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add("FormationError", py.get_type::<errors::FormationError>())?;
+    m.add("ScenarioError", py.get_type::<errors::ScenarioError>())?;
+    m.add("SimulationError", py.get_type::<errors::SimulationError>())?;
+    m.add("CommandError", py.get_type::<errors::CommandError>())?;
+    m.add("ParameterError", py.get_type::<errors::ParameterError>())?;
+    m.add("LogError", py.get_type::<errors::LogError>())?;
+    m.add_class::<scenario::Scenario>()?;
+    m.add_function(wrap_pyfunction!(scenario::scenarios, m)?)?;
+    m.add_function(wrap_pyfunction!(scenario::shipped_scenario_text, m)?)?;
+    m.add_class::<sim::Simulation>()?;
+    m.add_function(wrap_pyfunction!(sim::run, m)?)?;
+    m.add_class::<blocks::Eso>()?;
+    m.add_class::<blocks::BarrierPotential>()?;
+    m.add_class::<blocks::AntiWindup>()?;
+    m.add_function(wrap_pyfunction!(blocks::saturate_norm, m)?)?;
+    m.add_function(wrap_pyfunction!(blocks::velocity_consensus, m)?)?;
+    m.add_function(wrap_pyfunction!(log::read_log, m)?)?;
+    Ok(())
+}

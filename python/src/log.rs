@@ -1,0 +1,152 @@
+//! `formation.read_log`: a recorded MCAP back into numpy arrays, read by the Rust `mcap`
+//! crate (no Python dependency).
+
+use std::path::PathBuf;
+
+use numpy::{PyArray1, PyArrayMethods};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use serde_json::Value;
+
+use crate::errors::LogError;
+
+/// Per-agent row fields of `/swarm/state`.
+const ROWS: [&str; 5] = ["positions", "velocities", "attitudes", "commands", "disturbances"];
+/// Per-agent flag fields of `/swarm/state`.
+const FLAGS: [&str; 3] = ["saturated", "non_finite_input", "barrier_breached"];
+/// Scalar fields of `/metrics`.
+const METRICS: [&str; 3] = ["min_distance", "sync_error", "formation_error"];
+
+/// Everything read, in plain vectors, before the GIL is taken back.
+#[derive(Default)]
+struct Log {
+    agents: usize,
+    times: Vec<f64>,
+    rows: [Vec<f64>; 5],
+    estimates: Vec<f64>,
+    flags: [Vec<bool>; 3],
+    term_names: Vec<String>,
+    terms: Vec<Vec<f64>>,
+    metric_times: Vec<f64>,
+    metrics: [Vec<f64>; 3],
+    meta: Option<String>,
+}
+
+fn number(v: &Value) -> f64 {
+    v.as_f64().unwrap_or(f64::NAN)
+}
+
+/// Appends the (N, 3) rows of `v` (nulls as NaN); false when the shape is wrong.
+fn push_rows(out: &mut Vec<f64>, v: Option<&Value>, n: usize) -> bool {
+    let Some(rows) = v.and_then(Value::as_array) else { return false };
+    if rows.len() != n {
+        return false;
+    }
+    for row in rows {
+        match row.as_array() {
+            Some(xyz) if xyz.len() == 3 => out.extend(xyz.iter().map(number)),
+            _ if row.is_null() => out.extend([f64::NAN; 3]),
+            _ => return false,
+        }
+    }
+    true
+}
+
+fn read(path: &PathBuf) -> Result<Log, String> {
+    let where_ = path.display();
+    let bytes = std::fs::read(path).map_err(|e| format!("{where_}: cannot read the log: {e}"))?;
+    let stream = mcap::MessageStream::new(&bytes).map_err(|e| format!("{where_}: not an MCAP file: {e}"))?;
+    let mut log = Log::default();
+    let mut first = true;
+    for message in stream {
+        let message = message.map_err(|e| format!("{where_}: corrupt MCAP: {e}"))?;
+        let topic = message.channel.topic.as_str();
+        if !matches!(topic, "/swarm/state" | "/metrics" | "/meta") {
+            continue;
+        }
+        let value: Value = serde_json::from_slice(&message.data)
+            .map_err(|e| format!("{where_}: {topic} at {} ns is not JSON: {e}", message.log_time))?;
+        let bad = |what: &str| format!("{where_}: {topic} at {} ns: {what}", message.log_time);
+        match topic {
+            "/meta" => log.meta = Some(value.to_string()),
+            "/metrics" => {
+                log.metric_times.push(value.get("time").map_or(f64::NAN, number));
+                for (k, name) in METRICS.iter().enumerate() {
+                    log.metrics[k].push(value.get(*name).map_or(f64::NAN, number));
+                }
+            }
+            _ => {
+                let n = value.get("positions").and_then(Value::as_array).map_or(0, Vec::len);
+                let terms = value.get("terms").and_then(Value::as_object);
+                if first {
+                    log.agents = n;
+                    log.term_names = terms.map(|t| t.keys().cloned().collect()).unwrap_or_default();
+                    log.terms = vec![Vec::new(); log.term_names.len()];
+                    first = false;
+                } else if n != log.agents {
+                    return Err(bad(&format!("{n} agents, the first frame had {}", log.agents)));
+                }
+                log.times.push(value.get("time").map_or(f64::NAN, number));
+                for (k, name) in ROWS.iter().enumerate() {
+                    if !push_rows(&mut log.rows[k], value.get(*name), n) {
+                        return Err(bad(&format!("`{name}` is not {n} rows of 3 numbers")));
+                    }
+                }
+                if !push_rows(&mut log.estimates, value.get("disturbance_estimates"), n) {
+                    return Err(bad(&format!("`disturbance_estimates` is not {n} rows")));
+                }
+                for (k, name) in FLAGS.iter().enumerate() {
+                    let flags = value.get(*name).and_then(Value::as_array).filter(|f| f.len() == n);
+                    let Some(flags) = flags else { return Err(bad(&format!("`{name}` is not {n} booleans"))) };
+                    log.flags[k].extend(flags.iter().map(|f| f.as_bool().unwrap_or(false)));
+                }
+                for (k, name) in log.term_names.iter().enumerate() {
+                    if !push_rows(&mut log.terms[k], terms.and_then(|t| t.get(name)), n) {
+                        return Err(bad(&format!("term `{name}` is not {n} rows")));
+                    }
+                }
+            }
+        }
+    }
+    if first {
+        return Err(format!("{where_}: no /swarm/state message: not a formation recording"));
+    }
+    Ok(log)
+}
+
+/// Reads a recording of `formation run` (MCAP) into a dict of numpy arrays: `times` (T,),
+/// `positions`, `velocities`, `attitudes`, `commands`, `disturbances`,
+/// `disturbance_estimates` (T, N, 3), the flags (T, N), `terms` {name: (T, N, 3)},
+/// `metrics` {`time`, `min_distance`, `sync_error`, `formation_error`: (M,)} and `meta`.
+#[pyfunction]
+pub fn read_log<'py>(py: Python<'py>, path: PathBuf) -> PyResult<Bound<'py, PyDict>> {
+    let log = py.detach(|| read(&path)).map_err(LogError::new_err)?;
+    let (t, n) = (log.times.len(), log.agents);
+    let d = PyDict::new(py);
+    let cube = |v: Vec<f64>| PyArray1::from_vec(py, v).reshape([t, n, 3]);
+    d.set_item("times", PyArray1::from_vec(py, log.times))?;
+    for (name, v) in ROWS.iter().zip(log.rows) {
+        d.set_item(*name, cube(v)?)?;
+    }
+    d.set_item("disturbance_estimates", cube(log.estimates)?)?;
+    for (name, v) in FLAGS.iter().zip(log.flags) {
+        d.set_item(*name, PyArray1::from_vec(py, v).reshape([t, n])?)?;
+    }
+    let terms = PyDict::new(py);
+    for (name, v) in log.term_names.iter().zip(log.terms) {
+        terms.set_item(name, cube(v)?)?;
+    }
+    d.set_item("terms", terms)?;
+    let metrics = PyDict::new(py);
+    metrics.set_item("time", PyArray1::from_vec(py, log.metric_times))?;
+    for (name, v) in METRICS.iter().zip(log.metrics) {
+        metrics.set_item(*name, PyArray1::from_vec(py, v))?;
+    }
+    d.set_item("metrics", metrics)?;
+    let meta = match log.meta {
+        Some(text) => py.import("json")?.call_method1("loads", (text,))?,
+        None => py.None().into_bound(py),
+    };
+    d.set_item("meta", meta)?;
+    Ok(d)
+}

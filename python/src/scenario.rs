@@ -1,0 +1,192 @@
+//! `formation.Scenario`: load, build from a dict, round-trip; the shipped scenarios.
+
+use std::path::PathBuf;
+
+use pyo3::exceptions::PyKeyError;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use crate::convert::{from_toml, to_toml};
+use crate::errors::scenario_error;
+use crate::shipped::SHIPPED;
+
+/// A validated scenario: what to simulate, with what, and which claims to check.
+///
+/// Build one with `Scenario.from_file(path)`, `Scenario.from_toml(text)`,
+/// `Scenario.from_dict(d)` or `Scenario(d)`; `to_dict()` gives back a dict that
+/// `from_dict` accepts. Invalid input raises `ScenarioError` naming the key, line and column.
+#[pyclass(module = "formation", frozen, from_py_object)]
+#[derive(Clone)]
+pub struct Scenario {
+    pub inner: formation_sim::Scenario,
+    /// where it came from (a file, `<string>`, `<dict>`), as errors and logs name it
+    pub source: String,
+}
+
+impl Scenario {
+    fn parse(py: Python<'_>, text: &str, file: &str) -> PyResult<Self> {
+        formation_sim::Scenario::from_toml(text, file)
+            .map(|inner| Self { inner, source: file.to_string() })
+            .map_err(|e| scenario_error(py, &e))
+    }
+
+    /// The scenario with overrides applied, validated again (errors located in its TOML).
+    pub fn with_overrides(&self, py: Python<'_>, seed: Option<u64>, duration: Option<f64>) -> PyResult<Self> {
+        let mut s = self.inner.clone();
+        if let Some(seed) = seed {
+            s.simulation.seed = seed;
+        }
+        if let Some(d) = duration {
+            s.simulation.duration = d;
+        }
+        if seed.is_none() && duration.is_none() {
+            return Ok(self.clone());
+        }
+        let text = s.to_toml();
+        s.validated(&text, &self.source)
+            .map(|inner| Self { inner, source: self.source.clone() })
+            .map_err(|e| scenario_error(py, &e))
+    }
+}
+
+#[pymethods]
+impl Scenario {
+    /// `Scenario(d)`: the same as `Scenario.from_dict(d)`.
+    #[new]
+    fn new(py: Python<'_>, d: &Bound<'_, PyDict>) -> PyResult<Self> {
+        Self::from_dict(py, d)
+    }
+
+    /// Reads and validates the scenario file at `path`.
+    #[staticmethod]
+    fn from_file(py: Python<'_>, path: PathBuf) -> PyResult<Self> {
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(&path)
+            .map_err(|source| scenario_error(py, &formation_sim::ScenarioError::Io { path: path.clone(), source }))?;
+        Self::parse(py, &text, &file)
+    }
+
+    /// Parses and validates scenario `text`; `name` stands for the file in errors.
+    #[staticmethod]
+    #[pyo3(signature = (text, *, name = "<string>"))]
+    fn from_toml(py: Python<'_>, text: &str, name: &str) -> PyResult<Self> {
+        Self::parse(py, text, name)
+    }
+
+    /// Builds and validates a scenario from a dict shaped like the TOML file
+    /// (`None` values are left out, as absent keys).
+    #[staticmethod]
+    fn from_dict(py: Python<'_>, d: &Bound<'_, PyDict>) -> PyResult<Self> {
+        let value = to_toml(d.as_any(), "", 0)?;
+        let text = toml::to_string_pretty(&value)
+            .map_err(|e| crate::errors::ScenarioError::new_err(format!("<dict>: cannot express as TOML: {e}")))?;
+        Self::parse(py, &text, "<dict>")
+    }
+
+    /// The scenario as a dict of plain Python values (round-trips through `from_dict`).
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let value = toml::Value::try_from(&self.inner)
+            .map_err(|e| crate::errors::FormationError::new_err(format!("cannot serialise the scenario: {e}")))?;
+        from_toml(py, &value)
+    }
+
+    /// The scenario as TOML text (round-trips through `from_toml`).
+    fn to_toml(&self) -> String {
+        self.inner.to_toml()
+    }
+
+    /// Short name, used for output folders.
+    #[getter]
+    fn name(&self) -> &str {
+        &self.inner.name
+    }
+
+    /// One-line description.
+    #[getter]
+    fn description(&self) -> &str {
+        &self.inner.description
+    }
+
+    /// The paper reproduced (`"P0"` ...), if any.
+    #[getter]
+    fn paper(&self) -> Option<&str> {
+        self.inner.paper.as_deref()
+    }
+
+    /// Where the scenario came from: a file path, `"<string>"` or `"<dict>"`.
+    #[getter]
+    fn source(&self) -> &str {
+        &self.source
+    }
+
+    /// Number of drones.
+    #[getter]
+    fn agent_count(&self) -> usize {
+        self.inner.agents.len()
+    }
+
+    /// Simulated time [s].
+    #[getter]
+    fn duration(&self) -> f64 {
+        self.inner.simulation.duration
+    }
+
+    /// Control period [s].
+    #[getter]
+    fn control_period(&self) -> f64 {
+        self.inner.simulation.control_period
+    }
+
+    /// Seed of every random stream.
+    #[getter]
+    fn seed(&self) -> u64 {
+        self.inner.simulation.seed
+    }
+
+    /// The same scenario with another seed and/or duration, validated.
+    #[pyo3(signature = (*, seed = None, duration = None))]
+    fn replace(&self, py: Python<'_>, seed: Option<u64>, duration: Option<f64>) -> PyResult<Self> {
+        self.with_overrides(py, seed, duration)
+    }
+
+    fn __eq__(&self, other: &Self) -> bool {
+        self.inner == other.inner
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Scenario(name={:?}, agents={}, controller={:?}, plant={:?}, duration={})",
+            self.inner.name,
+            self.inner.agents.len(),
+            self.inner.controller.name(),
+            self.inner.plant.name(),
+            self.inner.simulation.duration
+        )
+    }
+
+    /// Loads a shipped scenario by name (with or without `.toml`); see `formation.scenarios()`.
+    #[staticmethod]
+    fn shipped(py: Python<'_>, name: &str) -> PyResult<Self> {
+        let text = shipped_scenario_text(name)?;
+        Self::parse(py, text, &format!("scenarios/{}", file_name(name)))
+    }
+}
+
+fn file_name(name: &str) -> String {
+    if name.ends_with(".toml") { name.to_string() } else { format!("{name}.toml") }
+}
+
+/// The names of the shipped scenarios (the repository's `scenarios/`, built into the package).
+#[pyfunction]
+pub fn scenarios() -> Vec<&'static str> {
+    SHIPPED.iter().map(|(file, _)| file.trim_end_matches(".toml")).collect()
+}
+
+/// The TOML text of the shipped scenario `name`, comments included.
+#[pyfunction]
+pub fn shipped_scenario_text(name: &str) -> PyResult<&'static str> {
+    let file = file_name(name);
+    SHIPPED.iter().find(|(f, _)| *f == file).map(|(_, text)| *text).ok_or_else(|| {
+        PyKeyError::new_err(format!("no shipped scenario `{name}`; there are: {}", scenarios().join(", ")))
+    })
+}

@@ -1,0 +1,44 @@
+"""Logs: a run's MCAP read back into the arrays the run returned."""
+
+import os
+
+import numpy as np
+import pytest
+
+import formation
+
+
+def test_a_recorded_run_reads_back(tmp_path, p0_short, p0_run):
+    path = tmp_path / "run.mcap"
+    recorded = formation.run(p0_short, log=path)
+    np.testing.assert_array_equal(recorded.positions, p0_run.positions)
+    log = formation.read_log(path)
+    every = round(0.1 / p0_short.control_period)  # record_period = 0.1 s
+    np.testing.assert_allclose(log.times, p0_run.times[::every], atol=1e-9)
+    assert log.positions.shape == (len(log.times), 10, 3)
+    np.testing.assert_array_equal(log.positions, p0_run.positions[::every])
+    np.testing.assert_array_equal(log.velocities, p0_run.velocities[::every])
+    np.testing.assert_array_equal(log.commands, p0_run.commands[::every])
+    np.testing.assert_array_equal(log.disturbance_estimates, p0_run.disturbance_estimates[::every])
+    assert log.saturated.shape == (len(log.times), 10) and log.saturated.dtype == bool
+    assert log.terms and all(v.shape == log.positions.shape for v in log.terms.values())
+    np.testing.assert_allclose(log.metrics["min_distance"], p0_run.series["min_distance"][::every])
+    assert log.meta["scenario"] == p0_short.name
+
+
+def test_logs_written_by_the_cli_read_back():
+    path = os.environ.get("FORMATION_TEST_LOG")
+    if not path:
+        pytest.skip("FORMATION_TEST_LOG (a run.mcap of `formation run`) not given")
+    log = formation.read_log(path)
+    assert log.positions.shape[1:] == (10, 3)
+    assert len(log.times) > 10 and np.all(np.diff(log.times) > 0)
+
+
+def test_unreadable_logs_raise_log_errors(tmp_path):
+    with pytest.raises(formation.LogError, match="cannot read"):
+        formation.read_log(tmp_path / "missing.mcap")
+    junk = tmp_path / "junk.mcap"
+    junk.write_bytes(b"\x89MCAP0\r\n garbage")
+    with pytest.raises(formation.LogError):
+        formation.read_log(junk)

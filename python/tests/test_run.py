@@ -1,0 +1,84 @@
+"""Whole runs: arrays, metrics and claims, determinism, and runs on several threads."""
+
+import threading
+
+import numpy as np
+import pytest
+
+import formation
+
+
+def test_arrays_have_the_documented_shapes(p0_run, p0_short):
+    r = p0_run
+    steps = round(p0_short.duration / p0_short.control_period)
+    assert r.times.shape == (steps,)
+    for a in (r.positions, r.velocities, r.commands, r.disturbance_estimates):
+        assert a.shape == (steps, 10, 3)
+        assert a.dtype == np.float64
+        assert np.isfinite(a).all()
+    np.testing.assert_allclose(r.times, np.arange(steps) * p0_short.control_period, atol=1e-12)
+    assert r.series["min_distance"].shape == (steps,)
+
+
+def test_trajectories_start_at_the_scenario_and_move(p0_run, p0_short):
+    start = np.array([a["position"] for a in p0_short.to_dict()["agents"]])
+    np.testing.assert_array_equal(p0_run.positions[0], start)
+    speeds = np.linalg.norm(p0_run.velocities, axis=2)
+    assert (speeds > 20).all()
+    travelled = p0_run.positions[-1] - p0_run.positions[0]
+    assert (np.linalg.norm(travelled, axis=1) > 100).all()
+
+
+def test_metrics_and_claims_are_measured(p0_run):
+    r = p0_run
+    assert r.metrics["min_pairwise_distance"]["distance"] == pytest.approx(r.series["min_distance"].min())
+    ids = [c["id"] for c in r.claims]
+    assert ids == ["P0-C1", "P0-C2", "P0-C3", "P0-C4"]
+    c1 = r.claims[0]
+    assert c1["measured"] == pytest.approx(r.series["min_distance"].min())
+    assert c1["pass"] == (c1["measured"] > 10.0)
+    assert r.summary["claims_passed"] + r.summary["claims_failed"] == 4
+
+
+def test_a_seed_gives_the_same_run(p0_short):
+    a = formation.run(p0_short, seed=3)
+    b = formation.run(p0_short, seed=3)
+    np.testing.assert_array_equal(a.positions, b.positions)
+    assert a.summary == b.summary
+    assert a.summary["seed"] == 3
+
+
+def test_record_every_decimates(p0_short, p0_run):
+    r = formation.run(p0_short, record_every=10)
+    np.testing.assert_array_equal(r.positions, p0_run.positions[::10])
+    with pytest.raises(ValueError):
+        formation.run(p0_short, record_every=0)
+
+
+def test_runs_on_several_threads_complete_and_match_serial(p0):
+    scenario = p0.replace(duration=4.0)
+    serial = [formation.run(scenario, seed=s) for s in (1, 2)]
+    results = {}
+
+    def work(seed):
+        results[seed] = formation.run(scenario, seed=seed)
+
+    threads = [threading.Thread(target=work, args=(s,)) for s in (1, 2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for seed, expected in zip((1, 2), serial):
+        np.testing.assert_array_equal(results[seed].positions, expected.positions)
+        assert results[seed].summary == expected.summary
+
+
+def test_a_diverging_run_raises_a_simulation_error(p0_short):
+    """Full thrust from Python takes every drone past the plant's max_speed (300 m/s)."""
+    sim = formation.Simulation(p0_short)
+    thrust = np.zeros((10, 3))
+    thrust[:, 0] = 1e6
+    with pytest.raises(formation.SimulationError, match="diverged"):
+        for _ in range(100):
+            sim.step(commands=thrust)
+    assert 0 < sim.steps_done < 100

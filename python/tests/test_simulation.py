@@ -1,0 +1,90 @@
+"""Stepping: the same run as `formation.run`, Python commands through the same plant, observations."""
+
+import numpy as np
+import pytest
+
+import formation
+
+
+def test_stepping_reproduces_run(p0_short, p0_run):
+    sim = formation.Simulation(p0_short)
+    assert sim.agent_count == 10
+    np.testing.assert_array_equal(sim.positions(), p0_run.positions[0])
+    sim.step()
+    np.testing.assert_array_equal(sim.commands(), p0_run.commands[0])
+    np.testing.assert_array_equal(sim.positions(), p0_run.positions[1])
+    sim.step(9)
+    assert sim.steps_done == 10
+    assert sim.time == pytest.approx(0.1)
+    np.testing.assert_array_equal(sim.positions(), p0_run.positions[10])
+    np.testing.assert_array_equal(sim.velocities(), p0_run.velocities[10])
+    np.testing.assert_array_equal(sim.disturbance_estimates(), p0_run.disturbance_estimates[9])
+    assert sim.state().shape == (60,)
+    np.testing.assert_array_equal(sim.state().reshape(10, 6)[:, :3], sim.positions())
+
+
+def test_python_commands_drive_the_same_plant(p0_short, p0_run):
+    """Replaying the Rust controllers' commands from Python gives the Rust trajectory exactly."""
+    sim = formation.Simulation(p0_short)
+    for k in range(50):
+        sim.step(commands=p0_run.commands[k])
+        np.testing.assert_array_equal(sim.positions(), p0_run.positions[k + 1])
+    sim.step(commands=p0_run.commands[50].tolist())
+    np.testing.assert_array_equal(sim.positions(), p0_run.positions[51])
+
+
+def test_other_commands_change_the_trajectory(p0_short, p0_run):
+    sim = formation.Simulation(p0_short)
+    thrust = p0_run.commands[0].copy()
+    thrust[:, 0] += 500.0
+    for _ in range(20):
+        sim.step(commands=thrust)
+    ahead = np.linalg.norm(sim.velocities(), axis=1) - np.linalg.norm(p0_run.velocities[20], axis=1)
+    assert (ahead > 0).all()
+
+
+@pytest.mark.parametrize(
+    "commands",
+    [np.zeros((9, 3)), np.zeros((10, 2)), np.zeros(30), [[1, 2, 3]], "fast", np.full((10, 3), np.nan), np.full((10, 3), np.inf)],
+)
+def test_bad_commands_raise_and_leave_the_simulation_usable(p0_short, commands):
+    sim = formation.Simulation(p0_short)
+    with pytest.raises(formation.CommandError):
+        sim.step(commands=commands)
+    assert sim.steps_done == 0
+    sim.step()
+    assert sim.steps_done == 1
+
+
+def test_observation_is_local_and_delayed(p0_short):
+    sim = formation.Simulation(p0_short)
+    sim.step(50)
+    obs = sim.observation(5)
+    assert obs["time"] == pytest.approx(0.5)
+    np.testing.assert_array_equal(obs["position"], sim.positions()[5])
+    senders = sorted(m["sender"] for m in obs["received"])
+    assert senders == [0, 4]  # the P0 topology: 4 -> 5 and 0 -> 5 (2 s delay)
+    late = next(m for m in obs["received"] if m["sender"] == 0)
+    assert late["weight"] == 5.0
+    assert late["stamp"] <= obs["time"] - 2.0  # the 2 s link: nothing sent since t = 0 has arrived
+    near = next(m for m in obs["received"] if m["sender"] == 4)
+    assert obs["time"] - 1.0 < near["stamp"] <= obs["time"]  # the decaying 0.2 e^{-0.4 t} s delay
+    for s in obs["sensed"]:
+        j = s["id"]
+        np.testing.assert_allclose(s["relative_position"], sim.positions()[5] - sim.positions()[j])
+    before = sim.positions()
+    sim.step()
+    assert not np.array_equal(before, sim.positions())
+    with pytest.raises(IndexError):
+        sim.observation(10)
+
+
+def test_summary_ends_the_simulation(p0_short):
+    sim = formation.Simulation(p0_short, duration=0.5)
+    assert sim.steps_total == 50
+    sim.step(50)
+    assert sim.finished
+    summary = sim.summary()
+    assert summary["simulated_time"] == pytest.approx(0.5)
+    with pytest.raises(RuntimeError):
+        sim.step()
