@@ -82,3 +82,24 @@ def test_a_diverging_run_raises_a_simulation_error(p0_short):
         for _ in range(100):
             sim.step(commands=thrust)
     assert 0 < sim.steps_done < 100
+
+
+def test_the_gil_is_released_while_rust_runs(p0):
+    """A long run on a thread lets the main thread keep running Python meanwhile."""
+    scenario = p0.replace(duration=60.0)
+    done = threading.Event()
+    outcome = []
+
+    def work():
+        outcome.append(formation.run(scenario, record_every=100))
+        done.set()
+
+    thread = threading.Thread(target=work)
+    thread.start()
+    ticks = 0
+    while not done.is_set():
+        ticks += 1
+        done.wait(0.001)
+    thread.join()
+    assert outcome[0].times.shape == (60,)
+    assert ticks > 20, f"the main thread ran only {ticks} times during the run"
