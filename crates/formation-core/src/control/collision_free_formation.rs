@@ -209,7 +209,7 @@ impl<T: Real> Controller<T> for CollisionFreeFormation<T> {
                 flags.non_finite_input = true;
                 continue;
             }
-            let g = self.barrier.gradient(&neighbour.relative_position);
+            let g = self.barrier.gradient_of_finite(&neighbour.relative_position);
             flags.barrier_breached |= g.breached;
             gradient_sum += g.gradient;
         }
@@ -246,8 +246,7 @@ impl<T: Real> Controller<T> for CollisionFreeFormation<T> {
         let mass = self.params.model.mass();
         self.last_lift = (applied.y * applied.y + applied.z * applied.z).sqrt();
         // the ESO's model acceleration uses the drag of the lift just commanded
-        let known_force =
-            self.params.model.terms(&own.velocity, self.last_lift).map_or(model.known_force, |m| m.known_force);
+        let known_force = self.params.model.known_force_with_lift(&model, self.last_lift);
         let model_acceleration = (known_force + rotation * applied) / mass;
         flags.non_finite_input |= !self.eso.update(&own.position, &model_acceleration, dt);
 

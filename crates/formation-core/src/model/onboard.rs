@@ -2,7 +2,7 @@
 
 use crate::error::{ParamError, positive};
 use crate::math::{Mat3, Vec3};
-use crate::model::fixed_wing_point_mass::{FixedWingParams, wind_axes};
+use crate::model::fixed_wing_point_mass::{FixedWingParams, WindAxes, wind_axes};
 use crate::real::Real;
 
 /// Which vehicle model the on-board controller compensates.
@@ -24,6 +24,8 @@ pub struct ModelTerms<T: Real> {
     pub rotation: Mat3<T>,
     /// `alpha_i + m_i eps_i` [N]
     pub known_force: Vec3<T>,
+    /// airspeed `V = |v|` the terms were computed at [m/s] (zero for the double integrator)
+    pub speed: T,
 }
 
 impl<T: Real> OnboardModel<T> {
@@ -48,11 +50,28 @@ impl<T: Real> OnboardModel<T> {
     pub fn terms(&self, velocity: &Vec3<T>, lift: T) -> Option<ModelTerms<T>> {
         match self {
             OnboardModel::DoubleIntegrator { .. } => {
-                Some(ModelTerms { rotation: Mat3::identity(), known_force: Vec3::zeros() })
+                Some(ModelTerms { rotation: Mat3::identity(), known_force: Vec3::zeros(), speed: T::zero() })
             }
             OnboardModel::FixedWing(p) => {
                 let axes = wind_axes(velocity)?;
-                Some(ModelTerms { rotation: axes.rotation, known_force: p.known_force(&axes, lift) })
+                Some(ModelTerms { rotation: axes.rotation, known_force: p.known_force(&axes, lift), speed: axes.speed })
+            }
+        }
+    }
+
+    /// The known force at the velocity of `terms` with another `lift` [N]: the same value
+    /// as `terms(velocity, lift).known_force`, without recomputing the wind axes (the
+    /// first column of `R` is `e_V`).
+    pub fn known_force_with_lift(&self, terms: &ModelTerms<T>, lift: T) -> Vec3<T> {
+        match self {
+            OnboardModel::DoubleIntegrator { .. } => Vec3::zeros(),
+            OnboardModel::FixedWing(p) => {
+                let axes = WindAxes {
+                    speed: terms.speed,
+                    e_v: terms.rotation.column(0).into_owned(),
+                    rotation: terms.rotation,
+                };
+                p.known_force(&axes, lift)
             }
         }
     }

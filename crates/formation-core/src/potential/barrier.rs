@@ -63,6 +63,12 @@ impl<T: Real> BarrierPotential<T> {
         if !is_finite3(p_ij) {
             return BarrierGradient { gradient: Vec3::zeros(), breached: true };
         }
+        self.gradient_of_finite(p_ij)
+    }
+
+    /// [`Self::gradient`] of a `p_ij` the caller has already checked to be finite.
+    #[inline]
+    pub fn gradient_of_finite(&self, p_ij: &Vec3<T>) -> BarrierGradient<T> {
         let r2 = p_ij.norm_squared();
         let s = r2 - self.d2;
         let breached = s <= T::zero();

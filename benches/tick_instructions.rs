@@ -1,0 +1,139 @@
+//! Deterministic instruction counts (callgrind through gungraun) of one `tick` of every
+//! controller, f32 and f64, at 1, 4, 9, 16 and 32 neighbours, and of the blocks.
+//!
+//! Needs valgrind and `cargo install --locked gungraun-runner --version 0.20.0`; run
+//! with `scripts/instructions` (which also checks the counts against
+//! `benches/baseline/instructions.toml`), or `cargo bench --bench tick_instructions`.
+//! The setup (building the controller and the observation buffers) is not counted; the
+//! count is the tick itself, building its `Observation` view (a few stores) and moving
+//! the controller into the bench function.
+
+// gungraun's macros generate undocumented modules
+#![allow(missing_docs)]
+
+mod support;
+
+use std::hint::black_box;
+
+use formation_core::control::CollisionFreeFormation;
+use formation_core::observer::{Eso, EsoParams};
+use formation_core::potential::{BarrierParams, BarrierPotential};
+use formation_core::saturation::{AntiWindup, AntiWindupParams, saturate_norm};
+use formation_core::{Controller, Real, Vec3};
+use gungraun::{library_benchmark, library_benchmark_group, main};
+use support::{Case, DT, c};
+
+/// The controller and the inputs of one tick, built outside the measurement (the case is
+/// leaked, so that neither moving nor dropping it is counted).
+pub fn tick_setup<T: Real, C>(build: fn() -> C, neighbours: usize) -> (C, &'static Case<T>) {
+    (build(), Box::leak(Box::new(Case::new(neighbours, 0))))
+}
+
+/// Instruction-count benches for each controller, in f32 and f64: one line per
+/// controller, `(f32 bench, f64 bench): Type => constructor in support`, then the group
+/// lists them all. (gungraun's attributes need plain functions, so the names are spelt out.)
+macro_rules! tick_benches {
+    ($( ($f32:ident, $f64:ident): $ty:ident => $build:ident ),* $(,)?) => {
+        $(
+            #[library_benchmark]
+            #[benches::neighbours(args = [1, 4, 9, 16, 32], setup = setups::$build::single)]
+            fn $f32((mut ctrl, case): ($ty<f32>, &'static Case<f32>)) {
+                black_box(ctrl.tick(&case.observation(), c(DT)));
+            }
+
+            #[library_benchmark]
+            #[benches::neighbours(args = [1, 4, 9, 16, 32], setup = setups::$build::double)]
+            fn $f64((mut ctrl, case): ($ty<f64>, &'static Case<f64>)) {
+                black_box(ctrl.tick(&case.observation(), c(DT)));
+            }
+        )*
+
+        /// The setups, one module per controller (gungraun wants paths to functions).
+        mod setups {
+            $(
+                pub mod $build {
+                    use formation_core::control::*;
+                    /// the f32 controller and case with `n` neighbours
+                    pub fn single(n: usize) -> ($ty<f32>, &'static crate::Case<f32>) {
+                        crate::tick_setup(crate::support::$build::<f32>, n)
+                    }
+                    /// the f64 controller and case with `n` neighbours
+                    pub fn double(n: usize) -> ($ty<f64>, &'static crate::Case<f64>) {
+                        crate::tick_setup(crate::support::$build::<f64>, n)
+                    }
+                }
+            )*
+        }
+
+        library_benchmark_group!(name = ticks; benchmarks = $( $f32, $f64 ),*);
+    };
+}
+
+tick_benches! {
+    (p0_collision_free_formation_f32, p0_collision_free_formation_f64): CollisionFreeFormation => p0_collision_free_formation,
+}
+
+fn eso_setup<T: Real>() -> (Eso<T>, Vec3<T>, Vec3<T>) {
+    let own = support::own_state::<T>();
+    let mut eso = Eso::new(EsoParams::<T>::default(), c(205.0)).unwrap_or_else(|e| panic!("{e}"));
+    eso.reset(own.position, own.velocity, Vec3::zeros());
+    (eso, own.position, Vec3::new(c(0.1), c(-0.05), c(0.02)))
+}
+
+#[library_benchmark]
+#[bench::f32(setup = eso_setup::<f32>)]
+fn eso_update_f32((mut eso, p, f): (Eso<f32>, Vec3<f32>, Vec3<f32>)) {
+    black_box(eso.update(&p, &f, c(DT)));
+}
+
+#[library_benchmark]
+#[bench::f64(setup = eso_setup::<f64>)]
+fn eso_update_f64((mut eso, p, f): (Eso<f64>, Vec3<f64>, Vec3<f64>)) {
+    black_box(eso.update(&p, &f, c(DT)));
+}
+
+fn barrier_setup<T: Real>() -> (BarrierPotential<T>, Vec3<T>) {
+    let barrier = BarrierPotential::new(BarrierParams::<T>::default()).unwrap_or_else(|e| panic!("{e}"));
+    (barrier, Vec3::new(c(14.0), c(-6.0), c(2.0)))
+}
+
+#[library_benchmark]
+#[bench::f32(setup = barrier_setup::<f32>)]
+fn barrier_gradient_f32((barrier, p_ij): (BarrierPotential<f32>, Vec3<f32>)) {
+    black_box(barrier.gradient(&p_ij));
+}
+
+#[library_benchmark]
+#[bench::f64(setup = barrier_setup::<f64>)]
+fn barrier_gradient_f64((barrier, p_ij): (BarrierPotential<f64>, Vec3<f64>)) {
+    black_box(barrier.gradient(&p_ij));
+}
+
+fn saturation_setup<T: Real>() -> (AntiWindup<T>, Vec3<T>, Vec3<T>) {
+    let aw = AntiWindup::new(AntiWindupParams::<T>::default()).unwrap_or_else(|e| panic!("{e}"));
+    (aw, Vec3::new(c(60.0), c(-30.0), c(10.0)), support::own_state::<T>().velocity)
+}
+
+#[library_benchmark]
+#[bench::f32(setup = saturation_setup::<f32>)]
+fn saturation_anti_windup_f32((mut aw, u, v): (AntiWindup<f32>, Vec3<f32>, Vec3<f32>)) {
+    let s = saturate_norm(u, 50.0);
+    black_box(aw.update(&v, &s.deficiency, c(DT)));
+    black_box(aw.compensation());
+}
+
+#[library_benchmark]
+#[bench::f64(setup = saturation_setup::<f64>)]
+fn saturation_anti_windup_f64((mut aw, u, v): (AntiWindup<f64>, Vec3<f64>, Vec3<f64>)) {
+    let s = saturate_norm(u, 50.0);
+    black_box(aw.update(&v, &s.deficiency, c(DT)));
+    black_box(aw.compensation());
+}
+
+library_benchmark_group!(
+    name = blocks;
+    benchmarks = eso_update_f32, eso_update_f64, barrier_gradient_f32, barrier_gradient_f64,
+        saturation_anti_windup_f32, saturation_anti_windup_f64
+);
+
+main!(library_benchmark_groups = ticks, blocks);
