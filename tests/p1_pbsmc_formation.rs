@@ -1,5 +1,5 @@
 //! P1's claims on the shipped scenarios, the comparison with its baselines, and the
-//! scenarios its setup refuses. Measured values beside the paper's: docs/papers_p1.md.
+//! scenarios its setup refuses. Measured values beside the paper's: docs/papers.md (P1).
 
 mod common;
 
@@ -69,7 +69,7 @@ fn pbsmc_against_consensus_control_on_the_same_setup() {
     eprintln!("{}", table.to_text());
     let (pbsmc, cc) = (&table.rows[0], &table.rows[1]);
     // P1 Table 3 says PBSMC converges faster than CC (~50 s vs ~70 s). With our CC gains it
-    // does not (62.5 s vs 54.9 s, docs/papers_p1.md): not asserted. What holds: both
+    // does not (62.5 s vs 54.9 s, docs/papers.md (P1)): not asserted. What holds: both
     // converge, and PBSMC holds the formation tighter afterwards, at a higher effort and
     // far more chattering (sign term at 10 Hz).
     assert!(pbsmc.convergence_time.is_finite() && cc.convergence_time.is_finite());

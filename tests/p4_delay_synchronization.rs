@@ -1,7 +1,7 @@
 //! P4's claims: the Table 1 cascade PID settles without delay and does not with 0.5 s;
 //! the synchronisation law with delay compensation repairs it (Table 4), keeps three drones
 //! synchronised through 500 s of changing commands, and flies a super-ellipse that changes
-//! shape. Measured values beside P4's: docs/papers_p4.md.
+//! shape. Measured values beside P4's: docs/papers.md (P4).
 
 mod common;
 

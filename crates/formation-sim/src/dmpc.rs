@@ -23,7 +23,7 @@ use formation_core::observer::LeaderEstimatorParams;
 use formation_core::{Actuation, Controller, Observation, OwnState, ParamError, SHARED_LEN, TermSink, TickFlags, Vec3};
 use serde::{Deserialize, Serialize};
 
-/// DMPC horizon, weights and estimator (P1 gives none of them: ours, docs/papers_p1.md).
+/// DMPC horizon, weights and estimator (P1 gives none of them: ours, docs/papers.md (P1)).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DmpcConfig {

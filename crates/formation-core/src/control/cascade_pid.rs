@@ -193,7 +193,7 @@ impl<T: Real, const N: usize> Controller<T> for CascadePid<T, N> {
     }
 }
 
-/// P4 Table 1 with the readings of docs/papers_p4.md, for a drone of `mass` [kg] holding `reference`.
+/// P4 Table 1 with the readings of docs/papers.md (P4), for a drone of `mass` [kg] holding `reference`.
 pub fn p4_table1<T: Real>(reference: FormationReferenceParams<T>, mass: T, period: T) -> CascadePidParams<T> {
     let c = crate::math::cst::<T>;
     CascadePidParams {

@@ -3,7 +3,7 @@
 //! on the leader for the pinned drones,
 //! `a_i = -k_q [sum_j a_ij (r_i - r_j) + kappa b_i (r_i - p_L)] - k_v [sum_j a_ij (v_i - v_j) + kappa b_i (v_i - v_L)]`,
 //! `r_i = p_i - delta_i`, then the same lag inversion and Table 1 limits as PBSMC.
-//! P1 gives no CC gains: ours are in docs/papers_p1.md.
+//! P1 gives no CC gains: ours are in docs/papers.md (P1).
 
 use crate::actuation::Actuation;
 use crate::controller::{Controller, TermSink};

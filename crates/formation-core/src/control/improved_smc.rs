@@ -2,7 +2,7 @@
 //! `s = e_v + lambda e_q` with the exponential reaching law and a boundary layer,
 //! `a = -lambda e_v - k_1 s - k_2 sat(s / phi)`, on the same leader estimate, lag inversion
 //! and Table 1 limits as PBSMC. P1 cites it "from literature" without a law or gains:
-//! this form and its gains are ours (docs/papers_p1.md).
+//! this form and its gains are ours (docs/papers.md (P1)).
 
 use crate::actuation::Actuation;
 use crate::controller::{Controller, TermSink};

@@ -2,7 +2,7 @@
 //! `sigma_i = q_i + K p_i`, `H_smc = 1/2 p^T p + 1/2 sigma^T sigma`,
 //! `u_i = -K_p eps_i - K_d eps_i' - K_s sign(sigma_i)`.
 //!
-//! Readings (docs/papers_p1.md, R1, R4, R5): with `e = [e_q; e_v]` (position and inertial
+//! Readings (docs/papers.md (P1), R1, R4, R5): with `e = [e_q; e_v]` (position and inertial
 //! velocity errors against the leader estimate plus the offset) the 6-row law gives an
 //! inertial acceleration
 //! `a = -K_p,q e_q - K_d,q e_v - K_p,v e_v - K_d,v e_v' - K_s sign(sigma)`, `sigma = e_q + K e_v`;

@@ -67,7 +67,7 @@ impl<T: Real> SuperEllipse<T> {
         (o, (p - m) / (h + h), (p - o * cst::<T>(2.0) + m) / (h * h))
     }
 
-    /// P4's `c_i` (reading R3, docs/papers_p4.md): `diag(a(0)/a(t), b(0)/b(t), 1)` and its rate.
+    /// P4's `c_i` (reading R3, docs/papers.md (P4)): `diag(a(0)/a(t), b(0)/b(t), 1)` and its rate.
     pub fn scaling(&self, t: T) -> (Vec3<T>, Vec3<T>) {
         let (a, da) = self.params.a.eval(t);
         let (b, db) = self.params.b.eval(t);

@@ -2,7 +2,7 @@
 //! `eps_i = xi_id + sum_j a_ij xi_ij - xi_i` with the desired state taken from the drone's
 //! own leader estimate: `xi_i^des = xi_i^L + xi_id`.
 //!
-//! Readings (docs/papers_p1.md, R1 and R2): P1's run has `xi_ij = 0`, so the neighbour sum
+//! Readings (docs/papers.md (P1), R1 and R2): P1's run has `xi_ij = 0`, so the neighbour sum
 //! vanishes; the error is kept with the sign `e = xi_i - xi_i^des = -eps_i`, for which
 //! `u = -K_p e - ...` is negative feedback; and the dynamic part is the inertial velocity
 //! error `v_i - v_L` (a smooth one-to-one map of the `(V, chi, gamma)` errors), also given

@@ -3,7 +3,7 @@
 //! `dxi_i^L/dt = (sum_j a_ij (xi_j^L - xi_i^L) + kappa (xi_d^L - xi_i^L)) / (sum_j a_ij + kappa)`
 //! for pinned drones (`i in L`), without the `kappa` terms for the others.
 //!
-//! Reading (docs/papers_p1.md, R3): the printed update has no model of the leader's motion,
+//! Reading (docs/papers.md (P1), R3): the printed update has no model of the leader's motion,
 //! so a leader flying at 27 m/s leaves a steady lag of tens of metres; by default the estimate
 //! is also propagated with the leader's kinematics (`x' = V cos(gamma) cos(chi)`, ...), which
 //! removes that lag for a leader at constant speed, heading and path angle

@@ -1,5 +1,5 @@
 //! P4, "time delays severely impact stability": the same scenario run over a range of
-//! loop delays `tau_p`, to find where each controller stops settling (M7, docs/papers_p4.md).
+//! loop delays `tau_p`, to find where each controller stops settling (M7, docs/papers.md (P4)).
 
 use serde::Serialize;
 

@@ -1,5 +1,5 @@
 //! P4 Table 4 and the step tests: rise time, settling time and overshoot of one axis's
-//! response, defined in docs/papers_p4.md (M3 to M5).
+//! response, defined in docs/papers.md (P4) (M3 to M5).
 
 use serde::Serialize;
 

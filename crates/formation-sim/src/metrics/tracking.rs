@@ -1,6 +1,6 @@
 //! P4's tracking figures from a recorded run: position MSE, synchronisation MSE, the
 //! speed/yaw/pitch spread between drones, and the Table 4 row of a controller
-//! (definitions M1 to M6 in docs/papers_p4.md).
+//! (definitions M1 to M6 in docs/papers.md (P4)).
 
 use formation_core::Vec3;
 use serde::Serialize;

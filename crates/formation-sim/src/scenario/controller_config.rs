@@ -51,7 +51,7 @@ pub struct PbsmcConfig {
     pub boundary_layer: BoundaryLayer<f64>,
 }
 
-/// CC gains (P1 gives none: ours, docs/papers_p1.md).
+/// CC gains (P1 gives none: ours, docs/papers.md (P1)).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ConsensusFormationConfig {
@@ -66,7 +66,7 @@ pub struct ConsensusFormationConfig {
     pub leader_weight: f64,
 }
 
-/// ISMC gains (P1 gives none: ours, docs/papers_p1.md).
+/// ISMC gains (P1 gives none: ours, docs/papers.md (P1)).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ImprovedSmcConfig {
