@@ -28,8 +28,7 @@ def test_a_recorded_run_reads_back(tmp_path, p0_short, p0_run):
 
 def test_logs_written_by_the_cli_read_back():
     path = os.environ.get("FORMATION_TEST_LOG")
-    if not path:
-        pytest.skip("FORMATION_TEST_LOG (a run.mcap of `formation run`) not given")
+    assert path, "set FORMATION_TEST_LOG to a run.mcap written by `formation run` (scripts/test does)"
     log = formation.read_log(path)
     assert log.positions.shape[1:] == (10, 3)
     assert len(log.times) > 10 and np.all(np.diff(log.times) > 0)

@@ -114,8 +114,8 @@ def test_bad_overrides_are_refused(p0):
         assert e.value.key == "simulation.duration"
 
 
-@pytest.mark.skipif(not os.environ.get("FORMATION_CLI"), reason="FORMATION_CLI (the formation binary) not given")
 def test_messages_are_the_command_lines(tmp_path, p0):
+    assert os.environ.get("FORMATION_CLI"), "set FORMATION_CLI to the formation binary (scripts/test does)"
     path = tmp_path / "bad.toml"
     text = p0.to_toml().replace("mass = 205.0", "mass = -205.0", 1)
     assert text != p0.to_toml()
