@@ -5,17 +5,13 @@
 //! `r_i = p_i - delta_i`, then the same lag inversion and Table 1 limits as PBSMC.
 //! P1 gives no CC gains: ours are in docs/papers.md (P1).
 
-use crate::actuation::Actuation;
-use crate::controller::{Controller, TermSink};
+use crate::controller::Controller;
 use crate::error::{ParamError, positive};
-use crate::flags::TickFlags;
 use crate::math::{Vec3, is_finite3};
-use crate::message::SHARED_LEN;
 use crate::model::{KinematicLimits, velocity_of};
 use crate::observation::Observation;
 use crate::observer::{FORMATION_OFFSET_SLOTS, LeaderEstimatorParams};
 use crate::real::Real;
-use crate::state::OwnState;
 
 use super::kinematic_formation::{KinematicFormationBase, KinematicFormationCommand};
 
@@ -86,25 +82,7 @@ impl<T: Real> Controller<T> for ConsensusFormation<T> {
         self.base.finish(obs, &prep, requested, proportional, derivative, Vec3::zeros(), None, None)
     }
 
-    fn actuation(output: &Self::Output) -> Actuation<T> {
-        output.actuation
-    }
-
-    fn flags(output: &Self::Output) -> TickFlags {
-        output.flags
-    }
-
-    fn effort(output: &Self::Output) -> T {
-        output.effort()
-    }
-
-    fn terms(output: &Self::Output, sink: &mut TermSink<'_, T>) {
-        output.each_term(sink);
-    }
-
-    fn shared(&self, _own: &OwnState<T>) -> [T; SHARED_LEN] {
-        self.base.shared()
-    }
+    super::kinematic_formation::kinematic_output_methods!();
 }
 
 #[cfg(test)]
@@ -112,6 +90,7 @@ mod tests {
     use super::*;
     use crate::message::{Message, Received};
     use crate::observation::LeaderReading;
+    use crate::state::OwnState;
 
     fn params() -> ConsensusFormationParams<f64> {
         ConsensusFormationParams {

@@ -4,18 +4,14 @@
 //! and Table 1 limits as PBSMC. P1 cites it "from literature" without a law or gains:
 //! this form and its gains are ours (docs/papers.md (P1)).
 
-use crate::actuation::Actuation;
-use crate::controller::{Controller, TermSink};
+use crate::controller::Controller;
 use crate::error::{ParamError, positive};
-use crate::flags::TickFlags;
 use crate::math::Vec3;
-use crate::message::SHARED_LEN;
 use crate::model::KinematicLimits;
 use crate::observation::Observation;
 use crate::observer::LeaderEstimatorParams;
 use crate::real::Real;
 use crate::saturation::BoundaryLayer;
-use crate::state::OwnState;
 
 use super::kinematic_formation::{KinematicFormationBase, KinematicFormationCommand};
 use super::port_hamiltonian::modified_hamiltonian;
@@ -74,31 +70,14 @@ impl<T: Real> Controller<T> for ImprovedSmc<T> {
         self.base.finish(obs, &prep, requested, proportional, derivative, switching, Some(s), Some(hamiltonian))
     }
 
-    fn actuation(output: &Self::Output) -> Actuation<T> {
-        output.actuation
-    }
-
-    fn flags(output: &Self::Output) -> TickFlags {
-        output.flags
-    }
-
-    fn effort(output: &Self::Output) -> T {
-        output.effort()
-    }
-
-    fn terms(output: &Self::Output, sink: &mut TermSink<'_, T>) {
-        output.each_term(sink);
-    }
-
-    fn shared(&self, _own: &OwnState<T>) -> [T; SHARED_LEN] {
-        self.base.shared()
-    }
+    super::kinematic_formation::kinematic_output_methods!();
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::observation::LeaderReading;
+    use crate::state::OwnState;
 
     #[test]
     fn the_surface_combines_velocity_and_position_errors() {

@@ -194,3 +194,30 @@ impl<T: Real> KinematicFormationBase<T> {
         s
     }
 }
+
+/// The `Controller` methods every P1 kinematic controller shares: its output is a
+/// [`KinematicFormationCommand`] and its broadcast the leader estimate of its base.
+macro_rules! kinematic_output_methods {
+    () => {
+        fn actuation(output: &Self::Output) -> $crate::actuation::Actuation<T> {
+            output.actuation
+        }
+
+        fn flags(output: &Self::Output) -> $crate::flags::TickFlags {
+            output.flags
+        }
+
+        fn effort(output: &Self::Output) -> T {
+            output.effort()
+        }
+
+        fn terms(output: &Self::Output, sink: &mut $crate::controller::TermSink<'_, T>) {
+            output.each_term(sink);
+        }
+
+        fn shared(&self, _own: &$crate::state::OwnState<T>) -> [T; $crate::message::SHARED_LEN] {
+            self.base.shared()
+        }
+    };
+}
+pub(crate) use kinematic_output_methods;

@@ -10,18 +10,14 @@
 //! implicitly: `a (1 + K_d,v) = ...`. The 3 commands then follow by inverting the lags
 //! (the left pseudo-inverse of `g_2`, P1's `g^perp` reading), clamped to Table 1.
 
-use crate::actuation::Actuation;
-use crate::controller::{Controller, TermSink};
+use crate::controller::Controller;
 use crate::error::{ParamError, positive};
-use crate::flags::TickFlags;
 use crate::math::{Vec3, cst};
-use crate::message::SHARED_LEN;
 use crate::model::KinematicLimits;
 use crate::observation::Observation;
 use crate::observer::{LeaderEstimatorParams, LeaderState};
 use crate::real::Real;
 use crate::saturation::BoundaryLayer;
-use crate::state::OwnState;
 
 use super::kinematic_formation::{KinematicFormationBase, KinematicFormationCommand};
 use super::port_hamiltonian::modified_hamiltonian;
@@ -122,32 +118,16 @@ impl<T: Real> Controller<T> for Pbsmc<T> {
         self.base.finish(obs, &prep, requested, proportional, derivative, switching, Some(sigma), Some(hamiltonian))
     }
 
-    fn actuation(output: &Self::Output) -> Actuation<T> {
-        output.actuation
-    }
-
-    fn flags(output: &Self::Output) -> TickFlags {
-        output.flags
-    }
-
-    fn effort(output: &Self::Output) -> T {
-        output.effort()
-    }
-
-    fn terms(output: &Self::Output, sink: &mut TermSink<'_, T>) {
-        output.each_term(sink);
-    }
-
-    fn shared(&self, _own: &OwnState<T>) -> [T; SHARED_LEN] {
-        self.base.shared()
-    }
+    super::kinematic_formation::kinematic_output_methods!();
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::actuation::Actuation;
     use crate::model::velocity_of;
     use crate::observation::LeaderReading;
+    use crate::state::OwnState;
     use std::vec::Vec;
 
     fn leader(t: f64) -> LeaderReading<f64> {
