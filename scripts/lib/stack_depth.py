@@ -3,7 +3,11 @@
 disassembly). Indirect calls and recursion cannot be bounded this way: they are reported,
 and the script fails when a measured root has either.
 
-usage: python3 stack_depth.py ELF ROOT_SYMBOL..."""
+usage: python3 stack_depth.py [--toml OUT] [--without SYMBOL_PART] ELF ROOT_SYMBOL...
+  --toml OUT       also write `"root" = bytes` lines to OUT (a `[stack]` table; a root's
+                   `_tick` suffix is dropped)
+  --without PART   also report each bound with the functions whose name contains PART cut
+                   from the call graph (to show what one rarely taken path costs)"""
 
 import os
 import re
@@ -14,7 +18,17 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from elf import Elf  # noqa: E402
 
-path, roots = sys.argv[1], sys.argv[2:]
+args = sys.argv[1:]
+toml_out, without = None, None
+while args and args[0].startswith("--"):
+    flag, value, args = args[0], args[1], args[2:]
+    if flag == "--toml":
+        toml_out = value
+    elif flag == "--without":
+        without = value
+    else:
+        sys.exit(f"unknown option {flag}")
+path, roots = args[0], args[1:]
 elf = Elf(path)
 frames = elf.stack_sizes()
 functions = elf.functions()
@@ -62,8 +76,13 @@ for line in listing.splitlines():
         indirect.add(current)
 
 
+cut = set()  # functions left out of the graph (--without)
+
+
 def depth(addr, seen):
     """(bytes, chain) of the deepest path from `addr`."""
+    if addr in cut:
+        return 0, []
     if addr in seen:
         raise RecursionError(" -> ".join(names.get(a, hex(a)) for a in seen + [addr]))
     own = frames.get(addr)
@@ -82,10 +101,12 @@ def depth(addr, seen):
 
 estimated = set()
 failed = False
+results = {}
 for root in roots:
     if root not in by_name:
         sys.exit(f"{root}: no such function in {path}")
     total, chain = depth(by_name[root], [])
+    results[root] = total
     print(f"{root}: worst-case stack {total} bytes")
     for name, own in chain:
         print(f"  {own:>5} B  {name}")
@@ -103,4 +124,20 @@ for root in roots:
     est = sorted(names.get(a, hex(a)) for a in reachable & estimated)
     if est:
         print(f"  frames read from the disassembly (built without stack sizes): {est}")
+    if without:
+        cut = {a for a in reachable if without in names.get(a, "")}
+        if cut:
+            bound, _ = depth(by_name[root], [])
+            print(f"  without the functions named *{without}*: {bound} bytes")
+        cut = set()
+if toml_out:
+    with open(toml_out, "w") as f:
+        f.write("# Worst-case stack of one f32 tick on thumbv7em-none-eabihf [bytes]: the out-of-line\n")
+        f.write("# wrapper of crates/formation-firmware-example/src/ticks.rs and everything it calls\n")
+        f.write("# (frames from -Z emit-stack-sizes, direct calls from the disassembly).\n")
+        f.write("# Regenerate with scripts/stack-sizes.\n\n[stack]\n")
+        wrappers = [r for r in roots if re.fullmatch(r"p\d+_\w+_tick", r)]
+        for root in wrappers:
+            f.write(f'"{root.removesuffix("_tick")}" = {results[root]}\n')
+    print(f"wrote {len(wrappers)} stack bounds to {toml_out}")
 sys.exit(1 if failed else 0)

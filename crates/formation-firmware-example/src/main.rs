@@ -14,6 +14,8 @@ extern crate std;
 
 use core::hint::black_box;
 
+mod ticks;
+
 use formation_core::control::{CollisionFreeFormation, CollisionFreeFormationParams, FormationCommand};
 use formation_core::model::{FixedWingParams, OnboardModel};
 use formation_core::{Controller, Message, Observation, OwnState, Received, SensedNeighbour, Vec3};
@@ -74,6 +76,8 @@ fn run_one_tick() -> f32 {
     }
     let mut out = ctrl.tick(&Observation::alone(0.0, own), 0.01);
     p0_tick(black_box(&mut ctrl), black_box(&own), black_box(&received), black_box(&sensed), &mut out);
+    // every controller's tick linked into the image (not run): `scripts/stack-sizes`
+    black_box(ticks::tick_addresses());
     out.applied.x
 }
 
