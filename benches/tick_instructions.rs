@@ -5,8 +5,8 @@
 //! with `scripts/instructions` (which also checks the counts against
 //! `benches/baseline/instructions.toml`), or `cargo bench --bench tick_instructions`.
 //! The setup (building the controller and the observation buffers) is not counted; the
-//! count is the tick itself, building its `Observation` view (a few stores) and moving
-//! the controller into the bench function.
+//! count is the tick itself and building its `Observation` view (a few stores): the
+//! controller is ticked in place through a reference, not moved into the bench function.
 
 // gungraun's macros generate undocumented modules
 #![allow(missing_docs)]
@@ -25,10 +25,11 @@ use formation_core::{Controller, Real, Vec3};
 use gungraun::{library_benchmark, library_benchmark_group, main};
 use support::{Case, DT, P4CascadePid, P4DelaySynchronization, c};
 
-/// The controller and the inputs of one tick, built outside the measurement (the case is
-/// leaked, so that neither moving nor dropping it is counted).
-pub fn tick_setup<T: Real, C>(build: fn() -> C, neighbours: usize) -> (C, &'static Case<T>) {
-    (build(), Box::leak(Box::new(Case::new(neighbours, 0))))
+/// The controller and the inputs of one tick, built outside the measurement (both are
+/// leaked and passed by reference, so that neither moving nor dropping them is counted:
+/// the bench ticks the controller in place, as a firmware does).
+pub fn tick_setup<T: Real, C>(build: fn() -> C, neighbours: usize) -> (&'static mut C, &'static Case<T>) {
+    (Box::leak(Box::new(build())), Box::leak(Box::new(Case::new(neighbours, 0))))
 }
 
 /// Instruction-count benches for each controller, in f32 and f64: one line per
@@ -39,13 +40,13 @@ macro_rules! tick_benches {
         $(
             #[library_benchmark]
             #[benches::neighbours(args = [1, 4, 9, 16, 32], setup = setups::$build::single)]
-            fn $f32((mut ctrl, case): ($ty<f32>, &'static Case<f32>)) {
+            fn $f32((ctrl, case): (&'static mut $ty<f32>, &'static Case<f32>)) {
                 black_box(ctrl.tick(&case.observation(), c(DT)));
             }
 
             #[library_benchmark]
             #[benches::neighbours(args = [1, 4, 9, 16, 32], setup = setups::$build::double)]
-            fn $f64((mut ctrl, case): ($ty<f64>, &'static Case<f64>)) {
+            fn $f64((ctrl, case): (&'static mut $ty<f64>, &'static Case<f64>)) {
                 black_box(ctrl.tick(&case.observation(), c(DT)));
             }
         )*
@@ -56,11 +57,11 @@ macro_rules! tick_benches {
                 pub mod $build {
                     use crate::$ty;
                     /// the f32 controller and case with `n` neighbours
-                    pub fn single(n: usize) -> ($ty<f32>, &'static crate::Case<f32>) {
+                    pub fn single(n: usize) -> (&'static mut $ty<f32>, &'static crate::Case<f32>) {
                         crate::tick_setup(crate::support::$build::<f32>, n)
                     }
                     /// the f64 controller and case with `n` neighbours
-                    pub fn double(n: usize) -> ($ty<f64>, &'static crate::Case<f64>) {
+                    pub fn double(n: usize) -> (&'static mut $ty<f64>, &'static crate::Case<f64>) {
                         crate::tick_setup(crate::support::$build::<f64>, n)
                     }
                 }
@@ -89,13 +90,13 @@ macro_rules! obstacle_tick_benches {
         $(
             #[library_benchmark]
             #[benches::neighbours(args = [1, 4, 9, 16, 32], setup = obstacle_setups::$setup::single)]
-            fn $f32((mut ctrl, case): ($ty<f32>, &'static Case<f32>)) {
+            fn $f32((ctrl, case): (&'static mut $ty<f32>, &'static Case<f32>)) {
                 black_box(ctrl.tick(&case.observation(), c(DT)));
             }
 
             #[library_benchmark]
             #[benches::neighbours(args = [1, 4, 9, 16, 32], setup = obstacle_setups::$setup::double)]
-            fn $f64((mut ctrl, case): ($ty<f64>, &'static Case<f64>)) {
+            fn $f64((ctrl, case): (&'static mut $ty<f64>, &'static Case<f64>)) {
                 black_box(ctrl.tick(&case.observation(), c(DT)));
             }
         )*
@@ -106,11 +107,11 @@ macro_rules! obstacle_tick_benches {
                 pub mod $setup {
                     use crate::$ty;
                     /// the f32 controller and case with `n` neighbours
-                    pub fn single(n: usize) -> ($ty<f32>, &'static crate::Case<f32>) {
+                    pub fn single(n: usize) -> (&'static mut $ty<f32>, &'static crate::Case<f32>) {
                         crate::obstacle_tick_setup(crate::support::$build::<f32>, n, $obstacles)
                     }
                     /// the f64 controller and case with `n` neighbours
-                    pub fn double(n: usize) -> ($ty<f64>, &'static crate::Case<f64>) {
+                    pub fn double(n: usize) -> (&'static mut $ty<f64>, &'static crate::Case<f64>) {
                         crate::obstacle_tick_setup(crate::support::$build::<f64>, n, $obstacles)
                     }
                 }
@@ -122,8 +123,12 @@ macro_rules! obstacle_tick_benches {
 }
 
 /// As [`tick_setup`], with `obstacles` obstacles.
-pub fn obstacle_tick_setup<T: Real, C>(build: fn() -> C, neighbours: usize, obstacles: usize) -> (C, &'static Case<T>) {
-    (build(), Box::leak(Box::new(Case::new(neighbours, obstacles))))
+pub fn obstacle_tick_setup<T: Real, C>(
+    build: fn() -> C,
+    neighbours: usize,
+    obstacles: usize,
+) -> (&'static mut C, &'static Case<T>) {
+    (Box::leak(Box::new(build())), Box::leak(Box::new(Case::new(neighbours, obstacles))))
 }
 
 obstacle_tick_benches! {

@@ -204,8 +204,11 @@ impl<T: Real> Controller<T> for CollisionFreeFormation<T> {
         flags.non_finite_input |= consensus.skipped > 0;
 
         let mut gradient_sum = Vec3::zeros();
+        let infinity = crate::math::cst::<T>(f64::INFINITY);
         for neighbour in obs.sensed {
-            if !is_finite3(&neighbour.relative_position) {
+            // a finite `|p_ij|^2` proves every component finite; the exact test runs only
+            // when it is not (the same neighbours refused as testing each component first)
+            if !(neighbour.relative_position.norm_squared() < infinity) && !is_finite3(&neighbour.relative_position) {
                 flags.non_finite_input = true;
                 continue;
             }
@@ -442,5 +445,24 @@ mod tests {
         let mut p = CollisionFreeFormationParams::p0(OnboardModel::DoubleIntegrator { mass: 200.0_f64 });
         p.eso.l = [0.01, 0.01, 5.0];
         assert!(matches!(CollisionFreeFormation::new(p), Err(ParamError::EsoNotHurwitz { .. })));
+    }
+
+    #[test]
+    fn a_far_neighbour_whose_squared_distance_overflows_is_not_refused() {
+        // `|p_ij|^2` overflows to infinity in f32 from finite components: the fast test
+        // fails, the exact one accepts the neighbour (its barrier gradient is zero)
+        let mut c = controller(OnboardModel::FixedWing(FixedWingParams::<f32>::default()));
+        let far = [SensedNeighbour {
+            id: 1,
+            relative_position: Vec3::new(2.0e19, 0.0, 0.0),
+            relative_velocity: Vec3::zeros(),
+        }];
+        let own = level_flight::<f32>(60.0);
+        let cmd = c.tick(&Observation { sensed: &far, ..Observation::alone(0.0, own) }, 0.01);
+        assert!(!cmd.flags.non_finite_input);
+        assert_eq!(cmd.repulsion, Vec3::zeros());
+        let nan = [SensedNeighbour { relative_position: Vec3::new(f32::NAN, 0.0, 0.0), ..far[0] }];
+        let cmd = c.tick(&Observation { sensed: &nan, ..Observation::alone(0.01, own) }, 0.01);
+        assert!(cmd.flags.non_finite_input);
     }
 }

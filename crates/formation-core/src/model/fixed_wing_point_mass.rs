@@ -63,6 +63,7 @@ impl<T: Real> FixedWingParams<T> {
     }
 
     /// Drag `D` [N] at airspeed `speed` [m/s] while producing lift `lift` [N].
+    #[inline]
     pub fn drag(&self, speed: T, lift: T) -> T {
         let qs = cst::<T>(0.5) * self.air_density * speed * speed * self.wing_area;
         if qs <= T::zero() {
@@ -73,6 +74,7 @@ impl<T: Real> FixedWingParams<T> {
     }
 
     /// `alpha + m eps` [N]: drag along `-e_V` and weight along `-e_z`.
+    #[inline]
     pub fn known_force(&self, axes: &WindAxes<T>, lift: T) -> Vec3<T> {
         -axes.e_v * self.drag(axes.speed, lift) - Vec3::z() * (self.mass * self.gravity)
     }
@@ -93,6 +95,7 @@ pub struct WindAxes<T: Real> {
 ///
 /// `e_V = v/V`, `e_chi = (-v_y, v_x, 0)/V_h`, `e_gamma = e_V x e_chi`; in vertical flight
 /// (`V_h = 0`) the heading axis is taken as `e_y`.
+#[inline]
 pub fn wind_axes<T: Real>(velocity: &Vec3<T>) -> Option<WindAxes<T>> {
     let speed = velocity.norm();
     if !speed.is_finite() || speed <= cst(1e-6) {

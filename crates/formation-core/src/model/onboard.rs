@@ -47,6 +47,7 @@ impl<T: Real> OnboardModel<T> {
 
     /// `R_i` and `alpha_i + m_i eps_i` at `velocity` with last lift `lift` [N];
     /// `None` when the fixed-wing frame is undefined (speed below 1e-6 m/s).
+    #[inline]
     pub fn terms(&self, velocity: &Vec3<T>, lift: T) -> Option<ModelTerms<T>> {
         match self {
             OnboardModel::DoubleIntegrator { .. } => {
@@ -62,6 +63,7 @@ impl<T: Real> OnboardModel<T> {
     /// The known force at the velocity of `terms` with another `lift` [N]: the same value
     /// as `terms(velocity, lift).known_force`, without recomputing the wind axes (the
     /// first column of `R` is `e_V`).
+    #[inline]
     pub fn known_force_with_lift(&self, terms: &ModelTerms<T>, lift: T) -> Vec3<T> {
         match self {
             OnboardModel::DoubleIntegrator { .. } => Vec3::zeros(),

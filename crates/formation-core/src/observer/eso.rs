@@ -138,7 +138,14 @@ impl<T: Real> Eso<T> {
     /// modelled acceleration `f = (alpha + m eps + R F)/m` [m/s^2], both held over `dt`.
     /// Returns false (and keeps the estimates) when an input is not finite or `dt <= 0`.
     pub fn update(&mut self, measured_position: &Vec3<T>, model_acceleration: &Vec3<T>, dt: T) -> bool {
-        if !(is_finite3(measured_position) && is_finite3(model_acceleration) && dt.is_finite() && dt > T::zero()) {
+        // a finite sum of the six inputs proves each finite (a non-finite one makes the sum
+        // infinite or NaN); the exact test runs only when the sum is not. `0 < dt < inf` is
+        // false for a NaN `dt`.
+        let (p, f) = (measured_position, model_acceleration);
+        let infinity = cst::<T>(f64::INFINITY);
+        let sum = p.x + p.y + p.z + f.x + f.y + f.z;
+        let inputs_finite = sum.abs() < infinity || (is_finite3(p) && is_finite3(f));
+        if !(inputs_finite && dt > T::zero() && dt < infinity) {
             return false;
         }
         if dt != self.dt {
@@ -291,5 +298,16 @@ mod tests {
         assert!(!eso.update(&Vec3::new(f64::NAN, 0.0, 0.0), &Vec3::zeros(), 0.01));
         assert!(!eso.update(&Vec3::zeros(), &Vec3::new(0.0, f64::INFINITY, 0.0), 0.01));
         assert_eq!(eso.disturbance(), Vec3::new(4.0, 5.0, 6.0));
+    }
+
+    #[test]
+    fn finite_inputs_whose_sum_overflows_are_not_refused() {
+        // the six inputs sum to infinity in f32 although each is finite: the fast test
+        // fails, the exact one accepts them
+        let mut eso = Eso::new(EsoParams::<f32>::default(), 205.0).unwrap();
+        let big = Vec3::new(3.0e38_f32, 3.0e38, 3.0e38);
+        assert!(eso.update(&big, &Vec3::zeros(), 0.01));
+        assert!(!eso.update(&Vec3::zeros(), &Vec3::new(f32::NAN, 0.0, 0.0), 0.01));
+        assert!(!eso.update(&Vec3::zeros(), &Vec3::zeros(), f32::INFINITY));
     }
 }

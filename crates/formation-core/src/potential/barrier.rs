@@ -73,7 +73,10 @@ impl<T: Real> BarrierPotential<T> {
         let s = r2 - self.d2;
         let breached = s <= T::zero();
         let s = if s > self.breach_floor { s } else { self.breach_floor };
-        let direction = if breached && r2 > T::zero() {
+        // the common case (outside the barrier) first: one test on the hot path
+        let direction = if !breached {
+            *p_ij
+        } else if r2 > T::zero() {
             // scale p_ij to the radius where the floor is evaluated, keep its direction
             *p_ij * ((self.d2 + s) / r2).sqrt()
         } else {

@@ -70,14 +70,19 @@ impl<T: Real> AntiWindup<T> {
     /// Advances `xi` by `dt` from the velocity `v` [m/s] and the inertial-frame
     /// deficiency `R dF` [N]. Returns false (state kept) on a non-finite input.
     pub fn update(&mut self, velocity: &Vec3<T>, deficiency: &Vec3<T>, dt: T) -> bool {
-        if !(is_finite3(velocity) && is_finite3(deficiency) && dt.is_finite() && dt > T::zero()) {
+        let s = velocity.dot(&(deficiency - self.xi * self.gain));
+        // `xi` is finite, so a finite `s` proves both inputs finite (a non-finite component
+        // makes its product, hence the sum, infinite or NaN): the exact test runs only when
+        // `s` is not finite. `0 < dt < inf` is false for a NaN `dt`.
+        let infinity = cst::<T>(f64::INFINITY);
+        let inputs_finite = s.abs() < infinity || (is_finite3(velocity) && is_finite3(deficiency));
+        if !(inputs_finite && dt > T::zero() && dt < infinity) {
             return false;
         }
         let r = self.xi.norm_squared();
         if r <= T::zero() {
             return true; // no direction to move along: xi stays at the origin
         }
-        let s = velocity.dot(&(deficiency - self.xi * self.gain));
         let r_min = self.floor * cst(1e-12);
         let r_next = self.advance_squared_norm(r, s, dt).max(r_min);
         if r_next.is_finite() {
@@ -163,5 +168,17 @@ mod tests {
         assert!(!aw.update(&Vec3::new(f64::NAN, 0.0, 0.0), &Vec3::zeros(), 0.01));
         assert_eq!(aw.state(), Vec3::new(1.0, 1.0, 1.0));
         assert!(AntiWindup::new(AntiWindupParams { gain: 0.0, ..AntiWindupParams::<f64>::default() }).is_err());
+    }
+
+    #[test]
+    fn finite_inputs_whose_power_overflows_are_not_refused() {
+        // `s = v . (dF - k xi)` overflows to infinity in f32 from finite inputs: the fast
+        // test fails, the exact one accepts the inputs (the state then stays finite)
+        let mut aw = AntiWindup::new(AntiWindupParams::<f32>::default()).unwrap();
+        assert!(aw.update(&Vec3::new(3.0e38, 3.0e38, 0.0), &Vec3::new(3.0e38, 3.0e38, 0.0), 0.01));
+        assert!(aw.state().iter().all(|x| x.is_finite()));
+        assert!(!aw.update(&Vec3::zeros(), &Vec3::new(0.0, f32::INFINITY, 0.0), 0.01));
+        assert!(!aw.update(&Vec3::zeros(), &Vec3::zeros(), f32::NAN));
+        assert!(!aw.update(&Vec3::zeros(), &Vec3::zeros(), f32::INFINITY));
     }
 }

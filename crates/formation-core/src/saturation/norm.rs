@@ -19,10 +19,11 @@ pub struct NormSaturation<T: Real> {
 /// A non-finite `u` has no direction: the output is then zero and the whole of `u`
 /// is not reported as a deficiency (it is zero too); callers flag the input.
 pub fn saturate_norm<T: Real>(u: Vec3<T>, max_norm: T) -> NormSaturation<T> {
-    if !is_finite3(&u) {
+    let n = u.norm();
+    // a finite norm proves every component finite; the exact test runs only when it is not
+    if !(n < crate::math::cst(f64::INFINITY)) && !is_finite3(&u) {
         return NormSaturation { output: Vec3::zeros(), deficiency: Vec3::zeros(), saturated: true };
     }
-    let n = u.norm();
     if n > max_norm {
         let output = u * (max_norm / n);
         NormSaturation { output, deficiency: u - output, saturated: true }
@@ -58,5 +59,16 @@ mod tests {
         let s = saturate_norm(Vec3::new(f64::NAN, 1.0, 1.0), 50.0);
         assert_eq!(s.output, Vec3::zeros());
         assert!(s.saturated);
+    }
+
+    #[test]
+    fn a_finite_input_whose_norm_overflows_is_scaled_not_refused() {
+        // |u| overflows to infinity in f32 from finite components: the fast test fails,
+        // the exact one accepts u, which is then scaled by F_max / inf = 0
+        let u = Vec3::new(3.0e38_f32, 3.0e38, 0.0);
+        let s = saturate_norm(u, 50.0);
+        assert!(s.saturated);
+        assert_eq!(s.output, Vec3::zeros());
+        assert_eq!(s.deficiency, u);
     }
 }
