@@ -208,7 +208,8 @@ impl<T: Real> Controller<T> for CollisionFreeFormation<T> {
         for neighbour in obs.sensed {
             // a finite `|p_ij|^2` proves every component finite; the exact test runs only
             // when it is not (the same neighbours refused as testing each component first)
-            if !(neighbour.relative_position.norm_squared() < infinity) && !is_finite3(&neighbour.relative_position) {
+            let surely_finite = neighbour.relative_position.norm_squared() < infinity;
+            if !surely_finite && !is_finite3(&neighbour.relative_position) {
                 flags.non_finite_input = true;
                 continue;
             }

@@ -21,7 +21,8 @@ pub struct NormSaturation<T: Real> {
 pub fn saturate_norm<T: Real>(u: Vec3<T>, max_norm: T) -> NormSaturation<T> {
     let n = u.norm();
     // a finite norm proves every component finite; the exact test runs only when it is not
-    if !(n < crate::math::cst(f64::INFINITY)) && !is_finite3(&u) {
+    let surely_finite = n < crate::math::cst(f64::INFINITY);
+    if !surely_finite && !is_finite3(&u) {
         return NormSaturation { output: Vec3::zeros(), deficiency: Vec3::zeros(), saturated: true };
     }
     if n > max_norm {
