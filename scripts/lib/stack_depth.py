@@ -101,7 +101,7 @@ def depth(addr, seen):
 
 estimated = set()
 failed = False
-results = {}
+results, code = {}, {}
 for root in roots:
     if root not in by_name:
         sys.exit(f"{root}: no such function in {path}")
@@ -120,7 +120,8 @@ for root in roots:
     if bad:
         failed = True
         print(f"  indirect calls in {bad}: the bound above does not cover them")
-    print(f"  {len(reachable)} functions reachable")
+    code[root] = sum(functions[a][1] for a in reachable if a in functions)
+    print(f"  {len(reachable)} functions reachable, {code[root]} bytes of code")
     est = sorted(names.get(a, hex(a)) for a in reachable & estimated)
     if est:
         print(f"  frames read from the disassembly (built without stack sizes): {est}")
@@ -139,5 +140,9 @@ if toml_out:
         wrappers = [r for r in roots if re.fullmatch(r"p\d+_\w+_tick", r)]
         for root in wrappers:
             f.write(f'"{root.removesuffix("_tick")}" = {results[root]}\n')
+        f.write("\n# Code the same wrapper reaches (the tick and every function it can call, shared\n")
+        f.write("# ones such as libm counted for each tick) [bytes of .text]\n[code]\n")
+        for root in wrappers:
+            f.write(f'"{root.removesuffix("_tick")}" = {code[root]}\n')
     print(f"wrote {len(wrappers)} stack bounds to {toml_out}")
 sys.exit(1 if failed else 0)
