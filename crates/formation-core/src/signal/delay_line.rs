@@ -58,9 +58,12 @@ impl<I: Copy, const N: usize> DelayLine<I, N> {
             self.buffer = [x; N];
             self.primed = true;
         }
-        self.buffer[self.head] = x;
-        let out = self.buffer[(self.head + N - self.delay) % N];
-        self.head = (self.head + 1) % N;
+        // `head < N` and `delay < N` hold by construction; the reductions say so to the
+        // compiler, so that no bounds check (and no panic path) is compiled into a tick
+        let head = self.head % N;
+        self.buffer[head] = x;
+        let out = self.buffer[(head + N - self.delay % N) % N];
+        self.head = (head + 1) % N;
         out
     }
 }

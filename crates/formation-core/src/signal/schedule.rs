@@ -42,7 +42,8 @@ impl<T: Real> Schedule<T> {
 
     /// The keyframes.
     pub fn frames(&self) -> &[[T; 2]] {
-        &self.frames[..self.len]
+        // `1 <= len <= SCHEDULE_CAPACITY` by construction; `get` keeps a panic out of ticks
+        self.frames.get(..self.len).unwrap_or(&self.frames)
     }
 
     /// Smallest value over all time (the extremes are keyframes).
@@ -53,17 +54,21 @@ impl<T: Real> Schedule<T> {
     /// Value and slope `(v(t), dv/dt)` at `t`.
     pub fn eval(&self, t: T) -> (T, T) {
         let f = self.frames();
-        if t <= f[0][0] {
-            return (f[0][1], T::zero());
+        let (Some(&[t_first, v_first]), Some(&[_, v_last])) = (f.first(), f.last()) else {
+            return (T::zero(), T::zero()); // unreachable: `new` refuses an empty schedule
+        };
+        if t <= t_first {
+            return (v_first, T::zero());
         }
         for w in f.windows(2) {
-            let ([t0, v0], [t1, v1]) = (w[0], w[1]);
-            if t < t1 {
-                let slope = (v1 - v0) / (t1 - t0);
-                return (v0 + slope * (t - t0), slope);
+            if let &[[t0, v0], [t1, v1]] = w {
+                if t < t1 {
+                    let slope = (v1 - v0) / (t1 - t0);
+                    return (v0 + slope * (t - t0), slope);
+                }
             }
         }
-        (f[self.len - 1][1], T::zero())
+        (v_last, T::zero())
     }
 }
 
