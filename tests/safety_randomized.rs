@@ -11,6 +11,12 @@ const SAFETY_DISTANCE: f64 = 2.0;
 
 /// Scenario `k` of the stress family, with or without the filter.
 fn stress_scenario(k: usize, filtered: bool) -> String {
+    let safety = if filtered { "[safety]\nfilter = \"cbf\"\nrate = 1.0\n" } else { "" };
+    stress_scenario_with(k, safety)
+}
+
+/// Scenario `k` of the stress family with the given `[safety]` section (empty: no filter).
+fn stress_scenario_with(k: usize, safety: &str) -> String {
     let mut rng = Rng::new(10, k as u64);
     let n = 2 + k % 3;
     let radius = rng.uniform_in(12.0, 25.0);
@@ -37,7 +43,6 @@ fn stress_scenario(k: usize, filtered: bool) -> String {
     } else {
         (String::new(), 0.0)
     };
-    let safety = if filtered { "[safety]\nfilter = \"cbf\"\nrate = 1.0\n" } else { "" };
     format!(
         r#"name = "safety_stress_{k}"
 
@@ -109,6 +114,67 @@ fn the_filter_keeps_separation_whenever_its_qp_stays_feasible() {
          without the filter {unfiltered_collisions} runs came closer than D = {SAFETY_DISTANCE} m"
     );
     assert_eq!(violations_feasible, 0, "separation violated in runs whose QP stayed feasible");
+    assert!(feasible_runs >= CASES / 2, "the stress family should mostly stay feasible: {feasible_runs} of {CASES}");
+    assert!(
+        unfiltered_collisions >= CASES / 4,
+        "the stress family should defeat the potential field alone: {unfiltered_collisions} of {CASES}"
+    );
+}
+
+/// Issue 10 (bound-aware barrier): the same 200 scenarios with Wang, Ames and Egerstedt's
+/// braking barrier. Zero separation violations in every run whose QP stayed feasible; the
+/// infeasible runs are counted beside the exponential barrier's on the same scenarios, and
+/// the unfiltered runs' collisions reported.
+#[test]
+fn the_braking_barrier_keeps_separation_whenever_its_qp_stays_feasible() {
+    let braking = "[safety]\nfilter = \"cbf\"\nrate = 1.0\nbarrier = \"braking\"\n";
+    let exponential = "[safety]\nfilter = \"cbf\"\nrate = 1.0\n";
+    let (mut feasible_runs, mut violations_feasible, mut violations_infeasible) = (0, 0, 0);
+    let (mut events, mut exponential_events, mut exponential_infeasible_runs) = (0u64, 0u64, 0);
+    let (mut unfiltered_collisions, mut exponential_collisions, mut worst_feasible) = (0, 0, f64::INFINITY);
+    for k in 0..CASES {
+        let with = run(&stress_scenario_with(k, braking));
+        let safety = with.safety.as_ref().expect("the filtered run has a safety summary");
+        let d = min_distance(&with);
+        events += safety.infeasible_events as u64;
+        if safety.infeasible_events == 0 {
+            feasible_runs += 1;
+            worst_feasible = worst_feasible.min(d);
+            if d < SAFETY_DISTANCE {
+                violations_feasible += 1;
+                eprintln!(
+                    "case {k}: braking barrier feasible throughout, yet min distance {d:.4} m < {SAFETY_DISTANCE} m"
+                );
+            }
+        } else if d < SAFETY_DISTANCE {
+            violations_infeasible += 1;
+        }
+        let ecbf = run(&stress_scenario_with(k, exponential));
+        let ecbf_events = ecbf.safety.as_ref().map_or(0, |s| s.infeasible_events as u64);
+        exponential_events += ecbf_events;
+        if ecbf_events > 0 {
+            exponential_infeasible_runs += 1;
+        }
+        if min_distance(&ecbf) < SAFETY_DISTANCE {
+            exponential_collisions += 1;
+        }
+        if min_distance(&run(&stress_scenario_with(k, ""))) < SAFETY_DISTANCE {
+            unfiltered_collisions += 1;
+        }
+    }
+    let infeasible_runs = CASES - feasible_runs;
+    eprintln!(
+        "{CASES} scenarios, braking barrier: feasible throughout in {feasible_runs} (closest approach \
+         {worst_feasible:.4} m), infeasible at some tick in {infeasible_runs} ({events} drone-ticks, \
+         {violations_infeasible} runs closer than D); exponential barrier: infeasible in \
+         {exponential_infeasible_runs} runs ({exponential_events} drone-ticks, {exponential_collisions} runs \
+         closer than D); without the filter {unfiltered_collisions} runs came closer than D = {SAFETY_DISTANCE} m"
+    );
+    assert_eq!(violations_feasible, 0, "separation violated in runs whose braking QP stayed feasible");
+    assert!(
+        infeasible_runs < exponential_infeasible_runs,
+        "the bound-aware barrier should be infeasible in fewer runs: {infeasible_runs} against {exponential_infeasible_runs}"
+    );
     assert!(feasible_runs >= CASES / 2, "the stress family should mostly stay feasible: {feasible_runs} of {CASES}");
     assert!(
         unfiltered_collisions >= CASES / 4,

@@ -85,3 +85,39 @@ fn the_clarabel_solver_gives_the_core_solver_result() {
     let d = |s: &formation_sim::Summary| s.metrics.min_pairwise_distance.map(|m| m.distance).unwrap_or(0.0);
     assert!((d(&core) - d(&clarabel)).abs() < 1e-3, "{} vs {}", d(&core), d(&clarabel));
 }
+
+#[test]
+fn the_barrier_keys_are_validated_with_their_key_and_line() {
+    // an unknown barrier name: the key, its line, and the accepted names
+    let text = with_safety("rate = 0.1\nbarrier = \"quadratic\"");
+    let (key, line, message) = refused(&text);
+    assert_eq!(key, "safety.barrier", "{message}");
+    assert_eq!(text.lines().nth(line - 1).map(str::trim_start), Some("barrier = \"quadratic\""));
+    assert!(message.contains("braking") && message.contains("exponential"), "{message}");
+    // a braking acceleration that is not positive (given, or implied by max_force)
+    for (extra, key) in [
+        ("barrier = \"braking\"\nbraking_acceleration = 0.0", "safety.braking_acceleration"),
+        ("barrier = \"braking\"\nbraking_acceleration = -1.0", "safety.braking_acceleration"),
+        ("barrier = \"braking\"\nbraking_acceleration = nan", "safety.braking_acceleration"),
+    ] {
+        let (k, _, message) = refused(&with_safety(extra));
+        assert_eq!(k, key, "{extra}: {message}");
+    }
+    // accepted, and the default stays the exponential barrier
+    let s = Scenario::from_toml(&with_safety("barrier = \"braking\"\nbraking_acceleration = 0.1"), "<safety>");
+    assert!(s.is_ok(), "{s:?}");
+    let default = Scenario::from_toml(&head_on_text(), "<safety>").expect("shipped");
+    assert_eq!(default.safety.as_ref().map(|s| s.barrier), Some(formation_core::safety::BarrierKind::Exponential));
+}
+
+#[test]
+fn a_braking_run_is_deterministic() {
+    let run = || {
+        let mut s = Scenario::from_toml(&with_safety("rate = 0.1\nbarrier = \"braking\""), "<safety>").expect("valid");
+        s.simulation.duration = 2.0;
+        let mut sim = Simulation::new(s, "<safety>", RunOptions::default()).expect("builds");
+        sim.run(&mut |_, _| {}).expect("runs");
+        sim.finish().expect("finishes").to_json()
+    };
+    assert_eq!(run(), run());
+}

@@ -3,9 +3,11 @@
 //! to the nominal one (docs/safety.md).
 
 pub mod barrier_constraint;
+pub mod braking_barrier;
 pub mod cbf_filter;
 pub mod half_space_qp;
 
 pub use barrier_constraint::{BarrierConstraint, EcbfGains, RelativeReading, barrier_constraint};
-pub use cbf_filter::{CbfFilter, CbfFilterParams, InfeasibleFallback, SafetyCommand, SafetyStatus};
+pub use braking_barrier::{box_braking_acceleration, braking_barrier_constraint};
+pub use cbf_filter::{BarrierKind, CbfFilter, CbfFilterParams, InfeasibleFallback, SafetyCommand, SafetyStatus};
 pub use half_space_qp::{HalfSpaces, MAX_VARS, QpSolution, QpStatus};

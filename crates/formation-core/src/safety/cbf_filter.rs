@@ -17,6 +17,7 @@ use crate::math::{Vec3, clamp, cst, is_finite3};
 use crate::observation::Observation;
 use crate::real::Real;
 use crate::safety::barrier_constraint::{BarrierConstraint, EcbfGains, RelativeReading, barrier_constraint};
+use crate::safety::braking_barrier::braking_barrier_constraint;
 use crate::safety::half_space_qp::{HalfSpaces, MAX_VARS, QpStatus};
 
 /// What the filter does when the barriers and the input box cannot all hold.
@@ -28,6 +29,18 @@ pub enum InfeasibleFallback {
     Slack,
     /// brake at the input bound against the own velocity
     Brake,
+}
+
+/// Which barrier the filter imposes for each neighbour and obstacle.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Deserialize, serde::Serialize), serde(rename_all = "snake_case"))]
+pub enum BarrierKind {
+    /// second-order exponential CBF on `|p| - D` (Nguyen and Sreenath 2016; ignores the bound)
+    #[default]
+    Exponential,
+    /// `sqrt(2 alpha (|p| - D)) + n^T v` with `alpha` the braking the bound gives
+    /// (Wang, Ames and Egerstedt 2017, eq. (17); `braking_barrier`)
+    Braking,
 }
 
 /// Parameters of the filter.
@@ -49,6 +62,11 @@ pub struct CbfFilterParams<T: Real> {
     pub slack_weight: T,
     /// iteration budget of the QP solver [-]
     pub max_iterations: u16,
+    /// the barrier imposed
+    pub barrier: BarrierKind,
+    /// braking acceleration the input bound guarantees each drone, `a_i` of the braking
+    /// barrier (a pair brakes at `2 a_i`, an obstacle at `a_i`) [m/s^2]
+    pub braking_acceleration: T,
 }
 
 impl<T: Real> Default for CbfFilterParams<T> {
@@ -62,6 +80,8 @@ impl<T: Real> Default for CbfFilterParams<T> {
             fallback: InfeasibleFallback::Slack,
             slack_weight: cst(1.0e4),
             max_iterations: 64,
+            barrier: BarrierKind::Exponential,
+            braking_acceleration: T::one(),
         }
     }
 }
@@ -136,6 +156,7 @@ impl<T: Real, const M: usize> CbfFilter<T, M> {
         if params.max_iterations == 0 {
             return Err(ParamError::NotPositive { name: "max_iterations" });
         }
+        positive("braking_acceleration", params.braking_acceleration)?;
         let empty = BarrierConstraint { normal: Vec3::zeros(), bound: T::zero(), barrier: T::zero() };
         Ok(Self { params, gains: EcbfGains::double_pole(params.rate), barriers: [empty; M], len: 0 })
     }
@@ -181,12 +202,24 @@ impl<T: Real, const M: usize> CbfFilter<T, M> {
         &mut self,
         reading: &RelativeReading<T>,
         distance: T,
-        share: T,
+        pair: bool,
         nominal: &Vec3<T>,
         built: &mut u16,
         dropped: &mut u16,
     ) -> bool {
-        match barrier_constraint(reading, distance, &self.gains, share) {
+        let p = &self.params;
+        // a pair's constraint is shared; a static obstacle's is this drone's alone
+        let share = if pair { p.share } else { T::one() };
+        let c = match p.barrier {
+            BarrierKind::Exponential => barrier_constraint(reading, distance, &self.gains, share),
+            BarrierKind::Braking => {
+                // a pair brakes with both drones, an obstacle with this one alone
+                let a = p.braking_acceleration;
+                let alpha = if pair { a + a } else { a };
+                braking_barrier_constraint(reading, distance, alpha, p.rate, share)
+            }
+        };
+        match c {
             Some(c) => {
                 *built = built.saturating_add(1);
                 self.keep(c, nominal, dropped);
@@ -234,7 +267,7 @@ impl<T: Real, const M: usize> CbfFilter<T, M> {
                 position_error: T::zero(),
                 velocity_error: T::zero(),
             };
-            non_finite |= !self.add(&reading, p.safety_distance, p.share, &nominal, &mut built, &mut dropped);
+            non_finite |= !self.add(&reading, p.safety_distance, true, &nominal, &mut built, &mut dropped);
         }
         for r in obs.received {
             let m = &r.message;
@@ -250,7 +283,7 @@ impl<T: Real, const M: usize> CbfFilter<T, M> {
                 position_error: a_max * age * age * cst(0.5),
                 velocity_error: a_max * age,
             };
-            non_finite |= !self.add(&reading, p.safety_distance, p.share, &nominal, &mut built, &mut dropped);
+            non_finite |= !self.add(&reading, p.safety_distance, true, &nominal, &mut built, &mut dropped);
         }
         for o in obs.obstacles {
             if !(o.distance.is_finite() && is_finite3(&o.normal)) {
@@ -272,7 +305,7 @@ impl<T: Real, const M: usize> CbfFilter<T, M> {
                 position_error: r - o.distance,
                 velocity_error: T::zero(),
             };
-            non_finite |= !self.add(&reading, p.obstacle_clearance, T::one(), &nominal, &mut built, &mut dropped);
+            non_finite |= !self.add(&reading, p.obstacle_clearance, false, &nominal, &mut built, &mut dropped);
         }
         let min_barrier = self.barriers().iter().fold(T::max_value().unwrap_or(T::one()), |m, b| m.min(b.barrier));
 
@@ -558,12 +591,43 @@ mod tests {
     }
 
     #[test]
+    fn a_recoverable_approach_is_feasible_with_the_braking_barrier_only() {
+        // 10 m apart, closing at 5 m/s, D = 2 m, |a_k| <= 1 each: braking at 2 m/s^2 together
+        // stops the pair in 6.25 m < 8 m, so a safe command exists; the ECBF at rate 0.5 asks
+        // each drone for 1.5 m/s^2 (rhs = 1 (-5) + 0.25 (8) = -3, half) and is infeasible
+        let sensed = [SensedNeighbour {
+            id: 1,
+            relative_position: Vec3::new(-10.0, 0.0, 0.0),
+            relative_velocity: Vec3::new(5.0, 0.0, 0.0),
+        }];
+        let obs = Observation {
+            sensed: &sensed,
+            ..Observation::alone(0.0, OwnState::new(Vec3::zeros(), Vec3::new(2.5, 0.0, 0.0)))
+        };
+        let (lo, hi) = bounds(1.0);
+        let params =
+            CbfFilterParams { safety_distance: 2.0, rate: 0.5, braking_acceleration: 1.0, ..Default::default() };
+        let mut ecbf = CbfFilter::<f64, 16>::new(params).unwrap();
+        assert!(ecbf.filter(&obs, Vec3::zeros(), lo, hi).infeasible);
+        let mut braking =
+            CbfFilter::<f64, 16>::new(CbfFilterParams { barrier: BarrierKind::Braking, ..params }).unwrap();
+        let c = braking.filter(&obs, Vec3::zeros(), lo, hi);
+        assert!(!c.infeasible && c.status == SafetyStatus::Filtered, "{c:?}");
+        // the half-space: -n^T a <= 1/2 (0.5 h + 2 (-5) / sqrt(32)), h = sqrt(32) - 5
+        let root = 32f64.sqrt();
+        let bound = 0.5 * (0.5 * (root - 5.0) - 10.0 / root);
+        assert!((c.acceleration.x - bound).abs() < 1e-9, "{:?} vs {bound}", c.acceleration);
+        assert!(c.acceleration.x >= -1.0);
+    }
+
+    #[test]
     fn bad_parameters_are_refused() {
         let bad = |p: CbfFilterParams<f64>| CbfFilter::<f64, 16>::new(p).is_err();
         assert!(bad(CbfFilterParams { safety_distance: 0.0, ..Default::default() }));
         assert!(bad(CbfFilterParams { share: 1.5, ..Default::default() }));
         assert!(bad(CbfFilterParams { rate: f64::NAN, ..Default::default() }));
         assert!(bad(CbfFilterParams { max_iterations: 0, ..Default::default() }));
+        assert!(bad(CbfFilterParams { braking_acceleration: 0.0, ..Default::default() }));
         assert!(CbfFilter::<f64, 4>::new(CbfFilterParams::default()).is_err());
     }
 }

@@ -1,6 +1,6 @@
 //! The `[safety]` section: the CBF safety filter around every drone's controller.
 
-use formation_core::safety::{CbfFilterParams, InfeasibleFallback};
+use formation_core::safety::{BarrierKind, CbfFilterParams, InfeasibleFallback};
 use serde::{Deserialize, Serialize};
 
 use crate::ConfigError;
@@ -65,6 +65,14 @@ pub struct SafetyConfig {
     /// iteration budget of the core QP solver [-]
     #[serde(default = "max_iterations")]
     pub max_iterations: u16,
+    /// `"exponential"` (default: the second-order ECBF) or `"braking"` (Wang, Ames and
+    /// Egerstedt's bound-aware `sqrt(2 (a_i + a_j)(|p| - D)) + n^T v`, `h' >= -rate h`)
+    #[serde(default)]
+    pub barrier: BarrierKind,
+    /// braking acceleration each drone's bound guarantees, `a_i` of the braking barrier
+    /// [m/s^2]; default: `max_force` over the heaviest drone's mass
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub braking_acceleration: Option<f64>,
 }
 
 fn one() -> f64 {
@@ -132,6 +140,8 @@ impl SafetyConfig {
         }
         let lightest = s.agents.iter().map(|a| a.mass).fold(f64::INFINITY, f64::min);
         let neighbour = self.neighbour_max_acceleration.unwrap_or(3f64.sqrt() * max_force / lightest);
+        let heaviest = s.agents.iter().map(|a| a.mass).fold(0.0, f64::max);
+        let braking = self.braking_acceleration.unwrap_or(max_force / heaviest);
         let params = CbfFilterParams {
             safety_distance,
             obstacle_clearance: self.obstacle_clearance,
@@ -141,10 +151,13 @@ impl SafetyConfig {
             fallback: self.fallback,
             slack_weight: self.slack_weight,
             max_iterations: self.max_iterations,
+            barrier: self.barrier,
+            braking_acceleration: braking,
         };
         formation_core::safety::CbfFilter::<f64, FILTER_CAPACITY>::new(params).map_err(|e| {
             let key = match e.parameter() {
                 "neighbour_max_acceleration" if self.neighbour_max_acceleration.is_none() => "max_force",
+                "braking_acceleration" if self.braking_acceleration.is_none() => "max_force",
                 k => k,
             };
             ConfigError::new(key, e.to_string())
