@@ -19,6 +19,7 @@ use crate::real::Real;
 use crate::safety::barrier_constraint::{BarrierConstraint, EcbfGains, RelativeReading, barrier_constraint};
 use crate::safety::braking_barrier::braking_barrier_constraint;
 use crate::safety::half_space_qp::{HalfSpaces, MAX_VARS, QpStatus};
+use crate::safety::input_polytope::{InputPolytope, MAX_BOUND_ROWS};
 
 /// What the filter does when the barriers and the input box cannot all hold.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -246,6 +247,20 @@ impl<T: Real, const M: usize> CbfFilter<T, M> {
                 hi[k] = T::zero();
             }
         }
+        let mut out = self.filter_in(obs, nominal, &InputPolytope::from_box(&lo, &hi));
+        out.non_finite_input |= non_finite;
+        out
+    }
+
+    /// The safe acceleration closest to `nominal` inside a general input polytope
+    /// (for example a fixed-wing's wind-axis bound rotated to inertial) [m/s^2].
+    pub fn filter_in(
+        &mut self,
+        obs: &Observation<'_, T>,
+        nominal: Vec3<T>,
+        bound: &InputPolytope<T>,
+    ) -> SafetyCommand<T> {
+        let mut non_finite = false;
         let nominal = if is_finite3(&nominal) {
             nominal
         } else {
@@ -254,7 +269,7 @@ impl<T: Real, const M: usize> CbfFilter<T, M> {
         };
         let own = &obs.own;
         if !(is_finite3(&own.position) && is_finite3(&own.velocity)) {
-            return self.brake(nominal, &Vec3::zeros(), lo, hi, true, 0);
+            return self.brake(nominal, &Vec3::zeros(), bound, true, 0);
         }
         self.len = 0;
         let mut dropped = 0u16;
@@ -314,7 +329,7 @@ impl<T: Real, const M: usize> CbfFilter<T, M> {
         for b in &self.barriers[..self.len] {
             set.push(b.normal.as_slice(), b.bound);
         }
-        push_box(&mut set, &lo, &hi, 3);
+        push_bound(&mut set, bound, 3);
         let x0 = [nominal.x, nominal.y, nominal.z, T::zero()];
         let hard = set.project(&x0, p.max_iterations);
         let mut out = SafetyCommand {
@@ -335,14 +350,14 @@ impl<T: Real, const M: usize> CbfFilter<T, M> {
             QpStatus::Solved => {
                 let a = Vec3::new(hard.x[0], hard.x[1], hard.x[2]);
                 out.status = if hard.iterations == 0 { SafetyStatus::Nominal } else { SafetyStatus::Filtered };
-                out.acceleration = clamp3(a, &lo, &hi);
+                out.acceleration = bound.clamp_aligned(a);
                 return out;
             }
             QpStatus::Infeasible | QpStatus::IterationLimit => {}
         }
         out.infeasible = hard.status == QpStatus::Infeasible;
         if p.fallback == InfeasibleFallback::Brake {
-            return SafetyCommand { iterations: hard.iterations, ..self.brake_with(out, &own.velocity, lo, hi) };
+            return SafetyCommand { iterations: hard.iterations, ..self.brake_with(out, &own.velocity, bound) };
         }
         // slack QP in (a, sigma), sigma = sqrt(w) delta: barrier rows a^T x - sigma / sqrt(w) <= b
         let inv_sqrt_w = T::one() / p.slack_weight.sqrt();
@@ -350,22 +365,22 @@ impl<T: Real, const M: usize> CbfFilter<T, M> {
         for b in &self.barriers[..self.len] {
             relaxed.push(&[b.normal.x, b.normal.y, b.normal.z, -inv_sqrt_w], b.bound);
         }
-        push_box(&mut relaxed, &lo, &hi, 4);
+        push_bound(&mut relaxed, bound, 4);
         relaxed.push(&[T::zero(), T::zero(), T::zero(), -T::one()], T::zero());
         let soft = relaxed.project(&x0, p.max_iterations);
         out.iterations = hard.iterations.saturating_add(soft.iterations);
         if soft.status == QpStatus::Solved {
             out.status = SafetyStatus::Slack;
-            out.acceleration = clamp3(Vec3::new(soft.x[0], soft.x[1], soft.x[2]), &lo, &hi);
+            out.acceleration = bound.clamp_aligned(Vec3::new(soft.x[0], soft.x[1], soft.x[2]));
             out.slack = soft.x[3].max(T::zero()) * inv_sqrt_w;
             out.active = soft.active as u16;
             out.active_mask = soft.active_mask & ((1u64 << self.len.min(63)) - 1);
             return out;
         }
-        self.brake_with(out, &own.velocity, lo, hi)
+        self.brake_with(out, &own.velocity, bound)
     }
 
-    fn brake(&self, nominal: Vec3<T>, v: &Vec3<T>, lo: Vec3<T>, hi: Vec3<T>, nf: bool, built: u16) -> SafetyCommand<T> {
+    fn brake(&self, nominal: Vec3<T>, v: &Vec3<T>, bound: &InputPolytope<T>, nf: bool, built: u16) -> SafetyCommand<T> {
         let out = SafetyCommand {
             acceleration: nominal,
             nominal,
@@ -380,19 +395,36 @@ impl<T: Real, const M: usize> CbfFilter<T, M> {
             min_barrier: T::max_value().unwrap_or(T::one()),
             iterations: 0,
         };
-        self.brake_with(out, v, lo, hi)
+        self.brake_with(out, v, bound)
     }
 
-    fn brake_with(&self, mut out: SafetyCommand<T>, v: &Vec3<T>, lo: Vec3<T>, hi: Vec3<T>) -> SafetyCommand<T> {
+    fn brake_with(&self, mut out: SafetyCommand<T>, v: &Vec3<T>, bound: &InputPolytope<T>) -> SafetyCommand<T> {
         let mut a = Vec3::zeros();
-        for k in 0..3 {
-            a[k] = if v[k] > T::zero() {
-                lo[k]
-            } else if v[k] < T::zero() {
-                hi[k]
+        if let Some((lo, hi)) = bound.aligned_box() {
+            for k in 0..3 {
+                a[k] = if v[k] > T::zero() {
+                    lo[k]
+                } else if v[k] < T::zero() {
+                    hi[k]
+                } else {
+                    clamp(T::zero(), lo[k], hi[k])
+                };
+            }
+        } else {
+            // a general polytope: the point of it closest to a far point against the velocity
+            let speed = v.norm();
+            let reach = bound.rows().fold(T::one(), |r, (_, c)| r + c.abs());
+            let far = if speed.is_finite() && speed > T::default_epsilon() {
+                -*v * (reach * cst(10.0) / speed)
             } else {
-                clamp(T::zero(), lo[k], hi[k])
+                Vec3::zeros()
             };
+            let mut set = HalfSpaces::<T, MAX_BOUND_ROWS>::new(3);
+            push_bound(&mut set, bound, 3);
+            let s = set.project(&[far.x, far.y, far.z, T::zero()], self.params.max_iterations);
+            if s.status == QpStatus::Solved {
+                a = Vec3::new(s.x[0], s.x[1], s.x[2]);
+            }
         }
         out.acceleration = a;
         out.status = SafetyStatus::Brake;
@@ -402,19 +434,13 @@ impl<T: Real, const M: usize> CbfFilter<T, M> {
     }
 }
 
-/// Appends `lo <= a <= hi` to `set` (variables beyond the first three are zero in these rows).
-fn push_box<T: Real, const M: usize>(set: &mut HalfSpaces<T, M>, lo: &Vec3<T>, hi: &Vec3<T>, n: usize) {
-    for k in 0..3 {
+/// Appends the input bound's rows to `set` (variables beyond the first three are zero in them).
+fn push_bound<T: Real, const M: usize>(set: &mut HalfSpaces<T, M>, bound: &InputPolytope<T>, n: usize) {
+    for (g, c) in bound.rows() {
         let mut row = [T::zero(); MAX_VARS];
-        row[k] = T::one();
-        set.push(&row[..n], hi[k]);
-        row[k] = -T::one();
-        set.push(&row[..n], -lo[k]);
+        row[..3].copy_from_slice(g.as_slice());
+        set.push(&row[..n], *c);
     }
-}
-
-fn clamp3<T: Real>(a: Vec3<T>, lo: &Vec3<T>, hi: &Vec3<T>) -> Vec3<T> {
-    Vec3::new(clamp(a.x, lo.x, hi.x), clamp(a.y, lo.y, hi.y), clamp(a.z, lo.z, hi.z))
 }
 
 #[cfg(test)]
