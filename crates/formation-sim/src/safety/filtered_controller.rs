@@ -5,7 +5,10 @@
 
 use std::time::Instant;
 
-use formation_core::safety::{CbfFilter, SafetyCommand, SafetyStatus};
+use formation_core::safety::{
+    CbfFilter, InputPolytope, SafetyCommand, SafetyStatus, acceleration_to_wind_axis, wind_axis_input_polytope,
+    wind_axis_to_acceleration, wind_axis_trim,
+};
 use formation_core::{Actuation, Observation, OwnState, SHARED_LEN, Vec3};
 use serde::Serialize;
 
@@ -53,6 +56,8 @@ pub struct FilteredController {
     mass: f64,
     settings: ResolvedSafety,
     stats: SafetyStats,
+    /// lift of the last applied wind-axis command (fixed-wing: the trim's induced drag) [N]
+    last_lift: f64,
 }
 
 impl FilteredController {
@@ -70,12 +75,100 @@ impl FilteredController {
             mass,
             settings,
             stats: SafetyStats::default(),
+            last_lift: settings.wind_axis.map_or(0.0, |w| mass * w.airframe.gravity),
         })
     }
 
     /// The filter's record so far.
     pub fn stats(&self) -> &SafetyStats {
         &self.stats
+    }
+
+    /// Re-solves the QP of the last filter call with clarabel (the same barriers and polytope).
+    fn clarabel_in(&self, cmd: &mut SafetyCommand<f64>, bound: &InputPolytope<f64>) {
+        let mut rows: Vec<(Vec<f64>, f64)> =
+            self.filter.barriers().iter().map(|b| (b.normal.as_slice().to_vec(), b.bound)).collect();
+        rows.extend(bound.rows().map(|(g, c)| (g.as_slice().to_vec(), *c)));
+        let (x, status) = project_with_clarabel(cmd.nominal.as_slice(), &rows);
+        if status == ProjectionStatus::Solved && !cmd.infeasible {
+            cmd.acceleration = Vec3::new(x[0], x[1], x[2]);
+        }
+    }
+
+    /// P0's fixed-wing point mass: the wind-axis command mapped to the inertial acceleration
+    /// it produces, filtered inside the controller's bound mapped likewise, and mapped back
+    /// (docs/safety.md, "Fixed-wing point mass").
+    fn tick_wind_axis(&mut self, observation: &Observation<'_, f64>, nominal_force: Vec3<f64>, out: &mut TickRecord) {
+        let Some(plant) = self.settings.wind_axis else { return };
+        let started = Instant::now();
+        let airframe = formation_core::model::FixedWingParams { mass: self.mass, ..plant.airframe };
+        let v = observation.own.velocity;
+        let b = self.settings.max_force;
+        let center = if plant.around_trim {
+            wind_axis_trim(&airframe, &v, self.last_lift).unwrap_or_else(Vec3::zeros)
+        } else {
+            Vec3::zeros()
+        };
+        let (Some((bound, inner)), Some(nominal)) = (
+            wind_axis_input_polytope(&airframe, &v, &center, b),
+            wind_axis_to_acceleration(&airframe, &v, &nominal_force),
+        ) else {
+            // no wind axes (speed ~ 0) or a non-finite command: the controller's own command, flagged
+            out.flags.non_finite_input = true;
+            return;
+        };
+        let mut cmd = self.filter.filter_in(observation, nominal, &bound);
+        if self.settings.solver == SolverKind::Clarabel {
+            self.clarabel_in(&mut cmd, &bound);
+        }
+        let mapped = acceleration_to_wind_axis(&airframe, &v, &cmd.acceleration).unwrap_or(center);
+        // the hard bound (solver rounding; or the thrust rows when they could not be inner)
+        let force = center + (mapped - center).map(|x| x.clamp(-b, b));
+        self.stats.filter_time_us.push(started.elapsed().as_secs_f64() * 1e6);
+        self.last_lift = (force.y * force.y + force.z * force.z).sqrt();
+        out.flags.saturated |= !inner;
+        self.record(observation, &cmd, nominal_force, force, out);
+        out.actuation = Some(Actuation::WindAxisForce(force));
+        // P0's effort: the manoeuvring part beyond the trim
+        out.effort = (force - center).norm();
+    }
+
+    /// The statistics and the log terms of one filtered tick.
+    fn record(
+        &mut self,
+        observation: &Observation<'_, f64>,
+        cmd: &SafetyCommand<f64>,
+        nominal_force: Vec3<f64>,
+        force: Vec3<f64>,
+        out: &mut TickRecord,
+    ) {
+        self.stats.ticks += 1;
+        self.stats.dropped += u64::from(cmd.dropped);
+        self.stats.deviation_sum += (force - nominal_force).norm();
+        if cmd.status != SafetyStatus::Nominal {
+            self.stats.modified += 1;
+        }
+        if cmd.infeasible || (cmd.status == SafetyStatus::Brake) {
+            self.stats.infeasible.push(InfeasibleEvent {
+                time: observation.time,
+                agent: self.agent,
+                fallback: if cmd.status == SafetyStatus::Slack { "slack" } else { "brake" },
+                slack: cmd.slack,
+                min_barrier: cmd.min_barrier,
+            });
+        }
+        out.flags.non_finite_input |= cmd.non_finite_input;
+        out.flags.saturated |= cmd.status == SafetyStatus::Brake;
+        out.names.push("safety_nominal_force");
+        out.terms.push([nominal_force.x, nominal_force.y, nominal_force.z]);
+        out.names.push("safety_filtered_force");
+        out.terms.push([force.x, force.y, force.z]);
+        // [active constraints (bounds included), barriers built, active barrier mask]
+        out.names.push("safety_constraints");
+        out.terms.push([f64::from(cmd.active), f64::from(cmd.barriers), cmd.active_mask as f64]);
+        // [status: 0 nominal, 1 filtered, 2 slack, 3 brake; slack [m/s^2]; smallest barrier [m]]
+        out.names.push("safety_status");
+        out.terms.push([status_code(cmd.status), cmd.slack, cmd.min_barrier.min(1e9)]);
     }
 
     /// Re-solves the QP of the last filter call with clarabel (the same barriers and box).
@@ -108,6 +201,10 @@ fn status_code(s: SafetyStatus) -> f64 {
 impl AgentController for FilteredController {
     fn tick(&mut self, observation: &Observation<'_, f64>, dt: f64, out: &mut TickRecord) {
         self.inner.tick(observation, dt, out);
+        if let Some(Actuation::WindAxisForce(nominal_force)) = out.actuation {
+            self.tick_wind_axis(observation, nominal_force, out);
+            return;
+        }
         let Some(Actuation::Force(nominal_force)) = out.actuation else {
             // only force-commanding controllers reach here (`SafetyConfig::resolve`)
             return;
@@ -121,22 +218,7 @@ impl AgentController for FilteredController {
         }
         self.stats.filter_time_us.push(started.elapsed().as_secs_f64() * 1e6);
         let force = cmd.acceleration * self.mass;
-        self.stats.ticks += 1;
-        self.stats.dropped += u64::from(cmd.dropped);
-        let deviation = (force - nominal_force).norm();
-        self.stats.deviation_sum += deviation;
-        if cmd.status != SafetyStatus::Nominal {
-            self.stats.modified += 1;
-        }
-        if cmd.infeasible || (cmd.status == SafetyStatus::Brake) {
-            self.stats.infeasible.push(InfeasibleEvent {
-                time: observation.time,
-                agent: self.agent,
-                fallback: if cmd.status == SafetyStatus::Slack { "slack" } else { "brake" },
-                slack: cmd.slack,
-                min_barrier: cmd.min_barrier,
-            });
-        }
+        self.record(observation, &cmd, nominal_force, force, out);
         out.actuation = Some(Actuation::Force(force));
         // the effort of what is applied, in the wrapped controller's own units (the double
         // integrator has no trim, so the effort scales with the force's norm)
@@ -144,18 +226,6 @@ impl AgentController for FilteredController {
         if nominal_norm > 0.0 {
             out.effort *= force.norm() / nominal_norm;
         }
-        out.flags.non_finite_input |= cmd.non_finite_input;
-        out.flags.saturated |= cmd.status == SafetyStatus::Brake;
-        out.names.push("safety_nominal_force");
-        out.terms.push([nominal_force.x, nominal_force.y, nominal_force.z]);
-        out.names.push("safety_filtered_force");
-        out.terms.push([force.x, force.y, force.z]);
-        // [active constraints (bounds included), barriers built, active barrier mask]
-        out.names.push("safety_constraints");
-        out.terms.push([f64::from(cmd.active), f64::from(cmd.barriers), cmd.active_mask as f64]);
-        // [status: 0 nominal, 1 filtered, 2 slack, 3 brake; slack [m/s^2]; smallest barrier [m]]
-        out.names.push("safety_status");
-        out.terms.push([status_code(cmd.status), cmd.slack, cmd.min_barrier.min(1e9)]);
     }
 
     fn shared(&self, own: &OwnState<f64>) -> [f64; SHARED_LEN] {

@@ -3,8 +3,11 @@
 use formation_core::safety::{BarrierKind, CbfFilterParams, InfeasibleFallback};
 use serde::{Deserialize, Serialize};
 
+use formation_core::control::SaturationScope;
+use formation_core::model::FixedWingParams;
+
 use crate::ConfigError;
-use crate::scenario::{PlantConfig, Scenario};
+use crate::scenario::{ControllerConfig, PlantConfig, Scenario};
 
 /// Which filter runs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -97,6 +100,18 @@ pub struct ResolvedSafety {
     pub max_force: f64,
     /// the solver
     pub solver: SolverKind,
+    /// on P0's fixed-wing point mass: the airframe (its mass set per drone) and whether
+    /// the bound is around the trim (`saturation_scope = "manoeuvre"`) or the whole input
+    pub wind_axis: Option<WindAxisBound>,
+}
+
+/// The fixed-wing point mass's input, for filtering in inertial acceleration.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WindAxisBound {
+    /// the airframe (mass: the first drone's; each wrapper sets its own)
+    pub airframe: FixedWingParams<f64>,
+    /// true: `|F_k - trim_k| <= max_force`; false: `|F_k| <= max_force`
+    pub around_trim: bool,
 }
 
 impl SafetyConfig {
@@ -106,15 +121,33 @@ impl SafetyConfig {
         if self.filter == FilterKind::None {
             return Ok(None);
         }
-        if !matches!(s.plant, PlantConfig::DoubleIntegrator(_)) {
-            return Err(ConfigError::new(
-                "filter",
-                format!(
-                    "the CBF filter acts on inertial forces of a double integrator: it needs `[plant.double_integrator]`, not `{}` (docs/safety.md, \"Which plants\")",
-                    s.plant.name()
-                ),
-            ));
-        }
+        let wind_axis = match (&s.plant, &s.controller) {
+            (PlantConfig::DoubleIntegrator(_), _) => None,
+            (PlantConfig::FixedWingPointMass(plant), ControllerConfig::CollisionFreeFormation(c)) => {
+                Some(WindAxisBound {
+                    airframe: plant.airframe(s.agents.first().map_or(1.0, |a| a.mass)),
+                    around_trim: c.saturation_scope == SaturationScope::Manoeuvre,
+                })
+            }
+            (PlantConfig::FixedWingPointMass(_), c) => {
+                return Err(ConfigError::new(
+                    "filter",
+                    format!(
+                        "on `[plant.fixed_wing_point_mass]` the CBF filter maps P0's wind-axis force command to inertial acceleration: it needs `[controller.collision_free_formation]`, not `{}`",
+                        c.name()
+                    ),
+                ));
+            }
+            _ => {
+                return Err(ConfigError::new(
+                    "filter",
+                    format!(
+                        "the CBF filter acts on inertial accelerations: it supports `[plant.double_integrator]` and `[plant.fixed_wing_point_mass]`, not `{}` (docs/safety.md, \"Which plants\")",
+                        s.plant.name()
+                    ),
+                ));
+            }
+        };
         let safety_distance = match self.safety_distance.or(s.controller.safety_distance()) {
             Some(d) => d,
             None => {
@@ -162,7 +195,7 @@ impl SafetyConfig {
             };
             ConfigError::new(key, e.to_string())
         })?;
-        Ok(Some(ResolvedSafety { params, max_force, solver: self.solver }))
+        Ok(Some(ResolvedSafety { params, max_force, solver: self.solver, wind_axis }))
     }
 }
 
