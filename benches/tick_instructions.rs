@@ -11,6 +11,10 @@
 // gungraun's macros generate undocumented modules
 #![allow(missing_docs)]
 
+// `SAFETY_CONSTRAINTS` is for `tick_time`'s loop; here each count is its own bench
+#[allow(dead_code)]
+#[path = "support/safety_qp.rs"]
+mod safety_qp;
 mod support;
 
 use std::hint::black_box;
@@ -195,4 +199,31 @@ library_benchmark_group!(
         saturation_anti_windup_f32, saturation_anti_windup_f64
 );
 
-main!(library_benchmark_groups = ticks, obstacle_ticks, blocks);
+/// One solve of the safety filter's core QP (`HalfSpaces::project`, Goldfarb-Idnani) on the
+/// problems of `tick_time`'s `safety_qp` group: 4, 9 and 16 constraints.
+macro_rules! safety_qp_benches {
+    ($( ($f32:ident, $f64:ident): $m:literal ),* $(,)?) => {
+        $(
+            #[library_benchmark]
+            #[bench::solve(setup = safety_qp::safety_problem::<f32>, args = ($m))]
+            fn $f32((set, x0): (formation_core::safety::HalfSpaces<f32, 16>, [f32; formation_core::safety::MAX_VARS])) {
+                black_box(black_box(&set).project(black_box(&x0), 64));
+            }
+
+            #[library_benchmark]
+            #[bench::solve(setup = safety_qp::safety_problem::<f64>, args = ($m))]
+            fn $f64((set, x0): (formation_core::safety::HalfSpaces<f64, 16>, [f64; formation_core::safety::MAX_VARS])) {
+                black_box(black_box(&set).project(black_box(&x0), 64));
+            }
+        )*
+        library_benchmark_group!(name = safety_qp_solves; benchmarks = $( $f32, $f64 ),*);
+    };
+}
+
+safety_qp_benches! {
+    (safety_qp_4_f32, safety_qp_4_f64): 4,
+    (safety_qp_9_f32, safety_qp_9_f64): 9,
+    (safety_qp_16_f32, safety_qp_16_f64): 16,
+}
+
+main!(library_benchmark_groups = ticks, obstacle_ticks, blocks, safety_qp_solves);
