@@ -7,6 +7,7 @@ pub mod braking_barrier;
 pub mod cbf_filter;
 pub mod half_space_qp;
 pub mod input_polytope;
+pub mod thrust_load_bank_acceleration;
 pub mod wind_axis_acceleration;
 
 pub use barrier_constraint::{BarrierConstraint, EcbfGains, RelativeReading, barrier_constraint};
@@ -14,6 +15,7 @@ pub use braking_barrier::{box_braking_acceleration, braking_barrier_constraint};
 pub use cbf_filter::{BarrierKind, CbfFilter, CbfFilterParams, InfeasibleFallback, SafetyCommand, SafetyStatus};
 pub use half_space_qp::{HalfSpaces, MAX_VARS, QpSolution, QpStatus};
 pub use input_polytope::{InputPolytope, MAX_BOUND_ROWS};
+pub use thrust_load_bank_acceleration::thrust_load_bank_polytope;
 pub use wind_axis_acceleration::{
     acceleration_to_wind_axis, wind_axis_box_excess, wind_axis_input_polytope, wind_axis_to_acceleration,
     wind_axis_trim,

@@ -6,8 +6,8 @@
 use std::time::Instant;
 
 use formation_core::safety::{
-    CbfFilter, InputPolytope, SafetyCommand, SafetyStatus, acceleration_to_wind_axis, wind_axis_input_polytope,
-    wind_axis_to_acceleration, wind_axis_trim,
+    CbfFilter, InputPolytope, SafetyCommand, SafetyStatus, acceleration_to_wind_axis, thrust_load_bank_polytope,
+    wind_axis_input_polytope, wind_axis_to_acceleration, wind_axis_trim,
 };
 use formation_core::{Actuation, Observation, OwnState, SHARED_LEN, Vec3};
 use serde::Serialize;
@@ -133,6 +133,42 @@ impl FilteredController {
         out.effort = (force - center).norm();
     }
 
+    /// P3's fixed-wing: the `T, n, phi` command mapped to the inertial acceleration it
+    /// produces, filtered inside the inner polytope of what the bounds reach at the current
+    /// velocity, and mapped back by P3's eq. (2) (docs/safety.md, "P3's fixed-wing").
+    fn tick_thrust_load_bank(
+        &mut self,
+        observation: &Observation<'_, f64>,
+        nominal_input: Vec3<f64>,
+        out: &mut TickRecord,
+    ) {
+        let Some(model) = self.settings.thrust_load_bank else { return };
+        let started = Instant::now();
+        let model = formation_core::model::ThrustLoadBankModel {
+            airframe: formation_core::model::FixedWingParams { mass: self.mass, ..model.airframe },
+            ..model
+        };
+        let v = observation.own.velocity;
+        let Some((bound, inner)) = thrust_load_bank_polytope(&model, &v) else {
+            out.flags.non_finite_input = true;
+            return;
+        };
+        let nominal = model.acceleration(&nominal_input, &v);
+        let mut cmd = self.filter.filter_in(observation, nominal, &bound);
+        if self.settings.solver == SolverKind::Clarabel {
+            self.clarabel_in(&mut cmd, &bound);
+        }
+        let inputs = model.inputs(&cmd.acceleration, &v);
+        self.stats.filter_time_us.push(started.elapsed().as_secs_f64() * 1e6);
+        out.flags.saturated |= !inner || inputs.saturated.iter().any(|s| *s);
+        // logged as inertial forces `m a`, nominal and applied, like the other plants
+        let applied = model.acceleration(&inputs.input, &v);
+        self.record(observation, &cmd, nominal * self.mass, applied * self.mass, out);
+        out.names.push("safety_nominal_thrust_load_bank");
+        out.terms.push([nominal_input.x, nominal_input.y, nominal_input.z]);
+        out.actuation = Some(Actuation::ThrustLoadBank(inputs.input));
+    }
+
     /// The statistics and the log terms of one filtered tick.
     fn record(
         &mut self,
@@ -203,6 +239,10 @@ impl AgentController for FilteredController {
         self.inner.tick(observation, dt, out);
         if let Some(Actuation::WindAxisForce(nominal_force)) = out.actuation {
             self.tick_wind_axis(observation, nominal_force, out);
+            return;
+        }
+        if let Some(Actuation::ThrustLoadBank(nominal_input)) = out.actuation {
+            self.tick_thrust_load_bank(observation, nominal_input, out);
             return;
         }
         let Some(Actuation::Force(nominal_force)) = out.actuation else {

@@ -4,7 +4,7 @@ use formation_core::safety::{BarrierKind, CbfFilterParams, InfeasibleFallback};
 use serde::{Deserialize, Serialize};
 
 use formation_core::control::SaturationScope;
-use formation_core::model::FixedWingParams;
+use formation_core::model::{FixedWingParams, ThrustLoadBankModel};
 
 use crate::ConfigError;
 use crate::scenario::{ControllerConfig, PlantConfig, Scenario};
@@ -103,6 +103,9 @@ pub struct ResolvedSafety {
     /// on P0's fixed-wing point mass: the airframe (its mass set per drone) and whether
     /// the bound is around the trim (`saturation_scope = "manoeuvre"`) or the whole input
     pub wind_axis: Option<WindAxisBound>,
+    /// on P3's fixed-wing (`[plant.fixed_wing_load_factor]`): its model and `T, n, phi` bounds
+    /// (mass: the first drone's; each wrapper sets its own)
+    pub thrust_load_bank: Option<ThrustLoadBankModel<f64>>,
 }
 
 /// The fixed-wing point mass's input, for filtering in inertial acceleration.
@@ -121,8 +124,19 @@ impl SafetyConfig {
         if self.filter == FilterKind::None {
             return Ok(None);
         }
+        let first_mass = s.agents.first().map_or(1.0, |a| a.mass);
+        let thrust_load_bank = match &s.plant {
+            PlantConfig::FixedWingLoadFactor(c) if c.load_factor[0] <= 0.0 => Some(c.model(first_mass)),
+            PlantConfig::FixedWingLoadFactor(_) => {
+                return Err(ConfigError::new(
+                    "filter",
+                    "on `[plant.fixed_wing_load_factor]` the filter's inner polytope needs zero lift to be reachable: `load_factor` must start at or below 0",
+                ));
+            }
+            _ => None,
+        };
         let wind_axis = match (&s.plant, &s.controller) {
-            (PlantConfig::DoubleIntegrator(_), _) => None,
+            (PlantConfig::DoubleIntegrator(_) | PlantConfig::FixedWingLoadFactor(_), _) => None,
             (PlantConfig::FixedWingPointMass(plant), ControllerConfig::CollisionFreeFormation(c)) => {
                 Some(WindAxisBound {
                     airframe: plant.airframe(s.agents.first().map_or(1.0, |a| a.mass)),
@@ -142,7 +156,7 @@ impl SafetyConfig {
                 return Err(ConfigError::new(
                     "filter",
                     format!(
-                        "the CBF filter acts on inertial accelerations: it supports `[plant.double_integrator]` and `[plant.fixed_wing_point_mass]`, not `{}` (docs/safety.md, \"Which plants\")",
+                        "the CBF filter acts on inertial accelerations: it supports `[plant.double_integrator]`, `[plant.fixed_wing_point_mass]` and `[plant.fixed_wing_load_factor]`, not `{}` (docs/safety.md, \"Which plants\")",
                         s.plant.name()
                     ),
                 ));
@@ -159,6 +173,8 @@ impl SafetyConfig {
         };
         let max_force = match self.max_force.or(s.controller.command_limit().map(|f| f / 3f64.sqrt())) {
             Some(f) => f,
+            // P3's fixed-wing: the bound is its T, n, phi limits, not a force box
+            None if thrust_load_bank.is_some() => 1.0,
             None => {
                 return Err(ConfigError::new(
                     "max_force",
@@ -172,9 +188,24 @@ impl SafetyConfig {
             }
         }
         let lightest = s.agents.iter().map(|a| a.mass).fold(f64::INFINITY, f64::min);
-        let neighbour = self.neighbour_max_acceleration.unwrap_or(3f64.sqrt() * max_force / lightest);
         let heaviest = s.agents.iter().map(|a| a.mass).fold(0.0, f64::max);
-        let braking = self.braking_acceleration.unwrap_or(max_force / heaviest);
+        let (neighbour, braking) = match &thrust_load_bank {
+            None => (3f64.sqrt() * max_force / lightest, max_force / heaviest),
+            Some(m) => {
+                // |a + g e_z| <= g n_max (normal) + T_max / m (path): a bound on any neighbour's
+                if self.barrier == formation_core::safety::BarrierKind::Braking && self.braking_acceleration.is_none() {
+                    return Err(ConfigError::new(
+                        "braking_acceleration",
+                        "on `[plant.fixed_wing_load_factor]` the braking barrier needs the braking acceleration its T, n, phi bounds guarantee: give it here (docs/safety.md)",
+                    ));
+                }
+                let g = m.airframe.gravity;
+                let l = &m.limits;
+                (g * (l.load_factor[1].abs().max(l.load_factor[0].abs()) + 1.0) + l.thrust[1] / lightest, 1.0)
+            }
+        };
+        let neighbour = self.neighbour_max_acceleration.unwrap_or(neighbour);
+        let braking = self.braking_acceleration.unwrap_or(braking);
         let params = CbfFilterParams {
             safety_distance,
             obstacle_clearance: self.obstacle_clearance,
@@ -195,7 +226,7 @@ impl SafetyConfig {
             };
             ConfigError::new(key, e.to_string())
         })?;
-        Ok(Some(ResolvedSafety { params, max_force, solver: self.solver, wind_axis }))
+        Ok(Some(ResolvedSafety { params, max_force, solver: self.solver, wind_axis, thrust_load_bank }))
     }
 }
 
