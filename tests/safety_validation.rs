@@ -129,10 +129,15 @@ fn a_braking_run_is_deterministic() {
 
 #[test]
 fn p3_fixed_wing_filter_keys_are_checked() {
-    let text = std::fs::read_to_string(common::scenario_path("safety_p3_fixed_wing_manoeuvring_target")).expect("shipped");
+    let text =
+        std::fs::read_to_string(common::scenario_path("safety_p3_fixed_wing_manoeuvring_target")).expect("shipped");
     assert!(Scenario::from_toml(&text, "<p3>").is_ok());
     // the braking barrier on P3's plant needs its braking acceleration given
-    let braking = text.replacen("rate = 1.0                  # both ECBF poles at -1 1/s", "rate = 1.0\nbarrier = \"braking\"", 1);
+    let braking = text.replacen(
+        "rate = 1.0                  # both ECBF poles at -1 1/s",
+        "rate = 1.0\nbarrier = \"braking\"",
+        1,
+    );
     let (key, line, message) = refused(&braking);
     assert_eq!(key, "safety.braking_acceleration", "{message}");
     assert!(line > 0 && message.contains("fixed_wing_load_factor"), "{message}");

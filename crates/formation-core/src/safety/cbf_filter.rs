@@ -647,6 +647,40 @@ mod tests {
     }
 
     #[test]
+    fn a_general_polytope_bounds_the_command_and_the_brake() {
+        // the box |a_k| <= 1 rotated by 45 degrees about z, as six general rows
+        let h = core::f64::consts::FRAC_1_SQRT_2;
+        let axes = [Vec3::new(h, h, 0.0), Vec3::new(-h, h, 0.0), Vec3::z()];
+        let mut bound = InputPolytope::empty();
+        for e in axes {
+            bound.push(e, 1.0);
+            bound.push(-e, 1.0);
+        }
+        let own = OwnState::new(Vec3::zeros(), Vec3::new(3.0, 0.0, 0.0));
+        let mut f = filter::<f64>();
+        let c = f.filter_in(&Observation::alone(0.0, own), Vec3::new(5.0, 0.0, 0.0), &bound);
+        // the closest point of the rotated box to (5, 0, 0) is its corner (sqrt 2, 0, 0)
+        assert!((c.acceleration - Vec3::new(2f64.sqrt(), 0.0, 0.0)).norm() < 1e-9, "{:?}", c.acceleration);
+        assert!(bound.violation(&c.acceleration) <= 1e-9);
+        // infeasible with the brake fallback: the point of the polytope farthest against v
+        let sensed = [SensedNeighbour {
+            id: 1,
+            relative_position: Vec3::new(-3.0, 0.0, 0.0),
+            relative_velocity: Vec3::new(10.0, 0.0, 0.0),
+        }];
+        let obs = Observation { sensed: &sensed, ..Observation::alone(0.0, own) };
+        let mut brake = CbfFilter::<f64, 16>::new(CbfFilterParams {
+            safety_distance: 2.0,
+            fallback: InfeasibleFallback::Brake,
+            ..Default::default()
+        })
+        .unwrap();
+        let c = brake.filter_in(&obs, Vec3::zeros(), &bound);
+        assert!(c.infeasible && c.status == SafetyStatus::Brake);
+        assert!((c.acceleration - Vec3::new(-(2f64.sqrt()), 0.0, 0.0)).norm() < 1e-6, "{:?}", c.acceleration);
+    }
+
+    #[test]
     fn bad_parameters_are_refused() {
         let bad = |p: CbfFilterParams<f64>| CbfFilter::<f64, 16>::new(p).is_err();
         assert!(bad(CbfFilterParams { safety_distance: 0.0, ..Default::default() }));
