@@ -1,4 +1,5 @@
-//! Bound-aware braking barrier of Wang, Ames and Egerstedt (IEEE T-RO 2017, eq. (17)):
+//! Bound-aware braking barrier of Wang, Ames and Egerstedt (IEEE T-RO 2017, the barrier for
+//! double integrators with bounded acceleration):
 //! `h = sqrt(2 alpha (|p| - D)) + n^T v`, `alpha = a_i + a_j` the braking accelerations the
 //! input bounds give the two drones. `h >= 0` says that braking at `alpha` along the line of
 //! sight stops the closing motion before `|p| = D`; the condition `h' >= -rate h`

@@ -40,7 +40,7 @@ pub enum BarrierKind {
     #[default]
     Exponential,
     /// `sqrt(2 alpha (|p| - D)) + n^T v` with `alpha` the braking the bound gives
-    /// (Wang, Ames and Egerstedt 2017, eq. (17); `braking_barrier`)
+    /// (Wang, Ames and Egerstedt 2017; `braking_barrier`)
     Braking,
 }
 
