@@ -69,7 +69,7 @@ fn without_the_filter_the_crossing_aircraft_collide() {
 }
 
 #[test]
-fn other_controllers_on_the_fixed_wing_and_the_kinematic_plant_are_refused() {
+fn the_kinematic_fixed_wing_is_refused_naming_the_key_and_the_plant() {
     let p1 = std::fs::read_to_string(common::scenario_path("p1_pbsmc_formation")).expect("shipped");
     match Scenario::from_toml(&format!("{p1}\n[safety]\nfilter = \"cbf\"\nsafety_distance = 5.0\n"), "<p1>") {
         Err(formation_sim::ScenarioError::Invalid { key, message, .. }) => {
@@ -77,5 +77,23 @@ fn other_controllers_on_the_fixed_wing_and_the_kinematic_plant_are_refused() {
             assert!(message.contains("kinematic_fixed_wing"), "{message}");
         }
         other => panic!("expected a refusal, got {other:?}"),
+    }
+}
+
+#[test]
+fn filtered_fixed_wing_runs_are_deterministic() {
+    for (name, label) in
+        [("safety_fixed_wing_crossing", "cbf_braking"), ("safety_p3_fixed_wing_manoeuvring_target", "cbf")]
+    {
+        let run = || {
+            let mut s = common::load(name).variant(label).expect("shipped variant");
+            s.simulation.duration = 3.0;
+            let mut sim = Simulation::new(s, "<fw>", RunOptions::default()).expect("builds");
+            sim.run(&mut |_, _| {}).expect("runs");
+            sim.finish().expect("finishes").to_json()
+        };
+        let (a, b) = (run(), run());
+        assert_eq!(a, b, "{name}");
+        assert!(a.contains("\"safety\""), "{name}");
     }
 }
