@@ -46,10 +46,15 @@ fn bad_filter_parameters_name_their_key() {
 
 #[test]
 fn plants_without_an_inertial_force_input_are_refused() {
-    let p0 = std::fs::read_to_string(common::scenario_path("p0_collision_free_formation")).expect("shipped");
-    let (key, _, message) = refused(&format!("{p0}\n[safety]\nfilter = \"cbf\"\n"));
+    // P4's quadrotors take thrust and torques: refused at `safety.filter`, naming the plant
+    let p4 = std::fs::read_to_string(common::scenario_path("p4_pid_no_delay")).expect("shipped");
+    let (key, _, message) =
+        refused(&format!("{p4}\n[safety]\nfilter = \"cbf\"\nsafety_distance = 1.0\nmax_force = 5.0\n"));
     assert_eq!(key, "safety.filter");
-    assert!(message.contains("double_integrator"), "{message}");
+    assert!(message.contains("quadrotor") && message.contains("double_integrator"), "{message}");
+    // P0's fixed-wing point mass is filtered in inertial acceleration since issue 10 item 2a
+    let p0 = std::fs::read_to_string(common::scenario_path("p0_collision_free_formation")).expect("shipped");
+    assert!(Scenario::from_toml(&format!("{p0}\n[safety]\nfilter = \"cbf\"\n"), "<safety>").is_ok());
 }
 
 #[test]
@@ -84,4 +89,60 @@ fn the_clarabel_solver_gives_the_core_solver_result() {
     let (core, clarabel) = (summary("core"), summary("clarabel"));
     let d = |s: &formation_sim::Summary| s.metrics.min_pairwise_distance.map(|m| m.distance).unwrap_or(0.0);
     assert!((d(&core) - d(&clarabel)).abs() < 1e-3, "{} vs {}", d(&core), d(&clarabel));
+}
+
+#[test]
+fn the_barrier_keys_are_validated_with_their_key_and_line() {
+    // an unknown barrier name: the key, its line, and the accepted names
+    let text = with_safety("rate = 0.1\nbarrier = \"quadratic\"");
+    let (key, line, message) = refused(&text);
+    assert_eq!(key, "safety.barrier", "{message}");
+    assert_eq!(text.lines().nth(line - 1).map(str::trim_start), Some("barrier = \"quadratic\""));
+    assert!(message.contains("braking") && message.contains("exponential"), "{message}");
+    // a braking acceleration that is not positive (given, or implied by max_force)
+    for (extra, key) in [
+        ("barrier = \"braking\"\nbraking_acceleration = 0.0", "safety.braking_acceleration"),
+        ("barrier = \"braking\"\nbraking_acceleration = -1.0", "safety.braking_acceleration"),
+        ("barrier = \"braking\"\nbraking_acceleration = nan", "safety.braking_acceleration"),
+    ] {
+        let (k, _, message) = refused(&with_safety(extra));
+        assert_eq!(k, key, "{extra}: {message}");
+    }
+    // accepted, and the default stays the exponential barrier
+    let s = Scenario::from_toml(&with_safety("barrier = \"braking\"\nbraking_acceleration = 0.1"), "<safety>");
+    assert!(s.is_ok(), "{s:?}");
+    let default = Scenario::from_toml(&head_on_text(), "<safety>").expect("shipped");
+    assert_eq!(default.safety.as_ref().map(|s| s.barrier), Some(formation_core::safety::BarrierKind::Exponential));
+}
+
+#[test]
+fn a_braking_run_is_deterministic() {
+    let run = || {
+        let mut s = Scenario::from_toml(&with_safety("rate = 0.1\nbarrier = \"braking\""), "<safety>").expect("valid");
+        s.simulation.duration = 2.0;
+        let mut sim = Simulation::new(s, "<safety>", RunOptions::default()).expect("builds");
+        sim.run(&mut |_, _| {}).expect("runs");
+        sim.finish().expect("finishes").to_json()
+    };
+    assert_eq!(run(), run());
+}
+
+#[test]
+fn p3_fixed_wing_filter_keys_are_checked() {
+    let text =
+        std::fs::read_to_string(common::scenario_path("safety_p3_fixed_wing_manoeuvring_target")).expect("shipped");
+    assert!(Scenario::from_toml(&text, "<p3>").is_ok());
+    // the braking barrier on P3's plant needs its braking acceleration given
+    let braking = text.replacen(
+        "rate = 1.0                  # both ECBF poles at -1 1/s",
+        "rate = 1.0\nbarrier = \"braking\"",
+        1,
+    );
+    let (key, line, message) = refused(&braking);
+    assert_eq!(key, "safety.braking_acceleration", "{message}");
+    assert!(line > 0 && message.contains("fixed_wing_load_factor"), "{message}");
+    // a load-factor range that excludes zero lift is refused at the filter
+    let lifted = text.replacen("load_factor = [-1.5, 2.0]", "load_factor = [0.5, 2.0]", 1);
+    let (key, _, message) = refused(&lifted);
+    assert_eq!(key, "safety.filter", "{message}");
 }

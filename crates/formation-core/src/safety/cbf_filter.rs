@@ -17,7 +17,9 @@ use crate::math::{Vec3, clamp, cst, is_finite3};
 use crate::observation::Observation;
 use crate::real::Real;
 use crate::safety::barrier_constraint::{BarrierConstraint, EcbfGains, RelativeReading, barrier_constraint};
+use crate::safety::braking_barrier::braking_barrier_constraint;
 use crate::safety::half_space_qp::{HalfSpaces, MAX_VARS, QpStatus};
+use crate::safety::input_polytope::{InputPolytope, MAX_BOUND_ROWS};
 
 /// What the filter does when the barriers and the input box cannot all hold.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -28,6 +30,18 @@ pub enum InfeasibleFallback {
     Slack,
     /// brake at the input bound against the own velocity
     Brake,
+}
+
+/// Which barrier the filter imposes for each neighbour and obstacle.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Deserialize, serde::Serialize), serde(rename_all = "snake_case"))]
+pub enum BarrierKind {
+    /// second-order exponential CBF on `|p| - D` (Nguyen and Sreenath 2016; ignores the bound)
+    #[default]
+    Exponential,
+    /// `sqrt(2 alpha (|p| - D)) + n^T v` with `alpha` the braking the bound gives
+    /// (Wang, Ames and Egerstedt 2017; `braking_barrier`)
+    Braking,
 }
 
 /// Parameters of the filter.
@@ -49,6 +63,11 @@ pub struct CbfFilterParams<T: Real> {
     pub slack_weight: T,
     /// iteration budget of the QP solver [-]
     pub max_iterations: u16,
+    /// the barrier imposed
+    pub barrier: BarrierKind,
+    /// braking acceleration the input bound guarantees each drone, `a_i` of the braking
+    /// barrier (a pair brakes at `2 a_i`, an obstacle at `a_i`) [m/s^2]
+    pub braking_acceleration: T,
 }
 
 impl<T: Real> Default for CbfFilterParams<T> {
@@ -62,6 +81,8 @@ impl<T: Real> Default for CbfFilterParams<T> {
             fallback: InfeasibleFallback::Slack,
             slack_weight: cst(1.0e4),
             max_iterations: 64,
+            barrier: BarrierKind::Exponential,
+            braking_acceleration: T::one(),
         }
     }
 }
@@ -136,6 +157,7 @@ impl<T: Real, const M: usize> CbfFilter<T, M> {
         if params.max_iterations == 0 {
             return Err(ParamError::NotPositive { name: "max_iterations" });
         }
+        positive("braking_acceleration", params.braking_acceleration)?;
         let empty = BarrierConstraint { normal: Vec3::zeros(), bound: T::zero(), barrier: T::zero() };
         Ok(Self { params, gains: EcbfGains::double_pole(params.rate), barriers: [empty; M], len: 0 })
     }
@@ -181,12 +203,24 @@ impl<T: Real, const M: usize> CbfFilter<T, M> {
         &mut self,
         reading: &RelativeReading<T>,
         distance: T,
-        share: T,
+        pair: bool,
         nominal: &Vec3<T>,
         built: &mut u16,
         dropped: &mut u16,
     ) -> bool {
-        match barrier_constraint(reading, distance, &self.gains, share) {
+        let p = &self.params;
+        // a pair's constraint is shared; a static obstacle's is this drone's alone
+        let share = if pair { p.share } else { T::one() };
+        let c = match p.barrier {
+            BarrierKind::Exponential => barrier_constraint(reading, distance, &self.gains, share),
+            BarrierKind::Braking => {
+                // a pair brakes with both drones, an obstacle with this one alone
+                let a = p.braking_acceleration;
+                let alpha = if pair { a + a } else { a };
+                braking_barrier_constraint(reading, distance, alpha, p.rate, share)
+            }
+        };
+        match c {
             Some(c) => {
                 *built = built.saturating_add(1);
                 self.keep(c, nominal, dropped);
@@ -213,6 +247,20 @@ impl<T: Real, const M: usize> CbfFilter<T, M> {
                 hi[k] = T::zero();
             }
         }
+        let mut out = self.filter_in(obs, nominal, &InputPolytope::from_box(&lo, &hi));
+        out.non_finite_input |= non_finite;
+        out
+    }
+
+    /// The safe acceleration closest to `nominal` inside a general input polytope
+    /// (for example a fixed-wing's wind-axis bound rotated to inertial) [m/s^2].
+    pub fn filter_in(
+        &mut self,
+        obs: &Observation<'_, T>,
+        nominal: Vec3<T>,
+        bound: &InputPolytope<T>,
+    ) -> SafetyCommand<T> {
+        let mut non_finite = false;
         let nominal = if is_finite3(&nominal) {
             nominal
         } else {
@@ -221,7 +269,7 @@ impl<T: Real, const M: usize> CbfFilter<T, M> {
         };
         let own = &obs.own;
         if !(is_finite3(&own.position) && is_finite3(&own.velocity)) {
-            return self.brake(nominal, &Vec3::zeros(), lo, hi, true, 0);
+            return self.brake(nominal, &Vec3::zeros(), bound, true, 0);
         }
         self.len = 0;
         let mut dropped = 0u16;
@@ -234,7 +282,7 @@ impl<T: Real, const M: usize> CbfFilter<T, M> {
                 position_error: T::zero(),
                 velocity_error: T::zero(),
             };
-            non_finite |= !self.add(&reading, p.safety_distance, p.share, &nominal, &mut built, &mut dropped);
+            non_finite |= !self.add(&reading, p.safety_distance, true, &nominal, &mut built, &mut dropped);
         }
         for r in obs.received {
             let m = &r.message;
@@ -250,7 +298,7 @@ impl<T: Real, const M: usize> CbfFilter<T, M> {
                 position_error: a_max * age * age * cst(0.5),
                 velocity_error: a_max * age,
             };
-            non_finite |= !self.add(&reading, p.safety_distance, p.share, &nominal, &mut built, &mut dropped);
+            non_finite |= !self.add(&reading, p.safety_distance, true, &nominal, &mut built, &mut dropped);
         }
         for o in obs.obstacles {
             if !(o.distance.is_finite() && is_finite3(&o.normal)) {
@@ -272,7 +320,7 @@ impl<T: Real, const M: usize> CbfFilter<T, M> {
                 position_error: r - o.distance,
                 velocity_error: T::zero(),
             };
-            non_finite |= !self.add(&reading, p.obstacle_clearance, T::one(), &nominal, &mut built, &mut dropped);
+            non_finite |= !self.add(&reading, p.obstacle_clearance, false, &nominal, &mut built, &mut dropped);
         }
         let min_barrier = self.barriers().iter().fold(T::max_value().unwrap_or(T::one()), |m, b| m.min(b.barrier));
 
@@ -281,7 +329,7 @@ impl<T: Real, const M: usize> CbfFilter<T, M> {
         for b in &self.barriers[..self.len] {
             set.push(b.normal.as_slice(), b.bound);
         }
-        push_box(&mut set, &lo, &hi, 3);
+        push_bound(&mut set, bound, 3);
         let x0 = [nominal.x, nominal.y, nominal.z, T::zero()];
         let hard = set.project(&x0, p.max_iterations);
         let mut out = SafetyCommand {
@@ -302,14 +350,14 @@ impl<T: Real, const M: usize> CbfFilter<T, M> {
             QpStatus::Solved => {
                 let a = Vec3::new(hard.x[0], hard.x[1], hard.x[2]);
                 out.status = if hard.iterations == 0 { SafetyStatus::Nominal } else { SafetyStatus::Filtered };
-                out.acceleration = clamp3(a, &lo, &hi);
+                out.acceleration = bound.clamp_aligned(a);
                 return out;
             }
             QpStatus::Infeasible | QpStatus::IterationLimit => {}
         }
         out.infeasible = hard.status == QpStatus::Infeasible;
         if p.fallback == InfeasibleFallback::Brake {
-            return SafetyCommand { iterations: hard.iterations, ..self.brake_with(out, &own.velocity, lo, hi) };
+            return SafetyCommand { iterations: hard.iterations, ..self.brake_with(out, &own.velocity, bound) };
         }
         // slack QP in (a, sigma), sigma = sqrt(w) delta: barrier rows a^T x - sigma / sqrt(w) <= b
         let inv_sqrt_w = T::one() / p.slack_weight.sqrt();
@@ -317,22 +365,22 @@ impl<T: Real, const M: usize> CbfFilter<T, M> {
         for b in &self.barriers[..self.len] {
             relaxed.push(&[b.normal.x, b.normal.y, b.normal.z, -inv_sqrt_w], b.bound);
         }
-        push_box(&mut relaxed, &lo, &hi, 4);
+        push_bound(&mut relaxed, bound, 4);
         relaxed.push(&[T::zero(), T::zero(), T::zero(), -T::one()], T::zero());
         let soft = relaxed.project(&x0, p.max_iterations);
         out.iterations = hard.iterations.saturating_add(soft.iterations);
         if soft.status == QpStatus::Solved {
             out.status = SafetyStatus::Slack;
-            out.acceleration = clamp3(Vec3::new(soft.x[0], soft.x[1], soft.x[2]), &lo, &hi);
+            out.acceleration = bound.clamp_aligned(Vec3::new(soft.x[0], soft.x[1], soft.x[2]));
             out.slack = soft.x[3].max(T::zero()) * inv_sqrt_w;
             out.active = soft.active as u16;
             out.active_mask = soft.active_mask & ((1u64 << self.len.min(63)) - 1);
             return out;
         }
-        self.brake_with(out, &own.velocity, lo, hi)
+        self.brake_with(out, &own.velocity, bound)
     }
 
-    fn brake(&self, nominal: Vec3<T>, v: &Vec3<T>, lo: Vec3<T>, hi: Vec3<T>, nf: bool, built: u16) -> SafetyCommand<T> {
+    fn brake(&self, nominal: Vec3<T>, v: &Vec3<T>, bound: &InputPolytope<T>, nf: bool, built: u16) -> SafetyCommand<T> {
         let out = SafetyCommand {
             acceleration: nominal,
             nominal,
@@ -347,19 +395,36 @@ impl<T: Real, const M: usize> CbfFilter<T, M> {
             min_barrier: T::max_value().unwrap_or(T::one()),
             iterations: 0,
         };
-        self.brake_with(out, v, lo, hi)
+        self.brake_with(out, v, bound)
     }
 
-    fn brake_with(&self, mut out: SafetyCommand<T>, v: &Vec3<T>, lo: Vec3<T>, hi: Vec3<T>) -> SafetyCommand<T> {
+    fn brake_with(&self, mut out: SafetyCommand<T>, v: &Vec3<T>, bound: &InputPolytope<T>) -> SafetyCommand<T> {
         let mut a = Vec3::zeros();
-        for k in 0..3 {
-            a[k] = if v[k] > T::zero() {
-                lo[k]
-            } else if v[k] < T::zero() {
-                hi[k]
+        if let Some((lo, hi)) = bound.aligned_box() {
+            for k in 0..3 {
+                a[k] = if v[k] > T::zero() {
+                    lo[k]
+                } else if v[k] < T::zero() {
+                    hi[k]
+                } else {
+                    clamp(T::zero(), lo[k], hi[k])
+                };
+            }
+        } else {
+            // a general polytope: the point of it closest to a far point against the velocity
+            let speed = v.norm();
+            let reach = bound.rows().fold(T::one(), |r, (_, c)| r + c.abs());
+            let far = if speed.is_finite() && speed > T::default_epsilon() {
+                -*v * (reach * cst(10.0) / speed)
             } else {
-                clamp(T::zero(), lo[k], hi[k])
+                Vec3::zeros()
             };
+            let mut set = HalfSpaces::<T, MAX_BOUND_ROWS>::new(3);
+            push_bound(&mut set, bound, 3);
+            let s = set.project(&[far.x, far.y, far.z, T::zero()], self.params.max_iterations);
+            if s.status == QpStatus::Solved {
+                a = Vec3::new(s.x[0], s.x[1], s.x[2]);
+            }
         }
         out.acceleration = a;
         out.status = SafetyStatus::Brake;
@@ -369,19 +434,13 @@ impl<T: Real, const M: usize> CbfFilter<T, M> {
     }
 }
 
-/// Appends `lo <= a <= hi` to `set` (variables beyond the first three are zero in these rows).
-fn push_box<T: Real, const M: usize>(set: &mut HalfSpaces<T, M>, lo: &Vec3<T>, hi: &Vec3<T>, n: usize) {
-    for k in 0..3 {
+/// Appends the input bound's rows to `set` (variables beyond the first three are zero in them).
+fn push_bound<T: Real, const M: usize>(set: &mut HalfSpaces<T, M>, bound: &InputPolytope<T>, n: usize) {
+    for (g, c) in bound.rows() {
         let mut row = [T::zero(); MAX_VARS];
-        row[k] = T::one();
-        set.push(&row[..n], hi[k]);
-        row[k] = -T::one();
-        set.push(&row[..n], -lo[k]);
+        row[..3].copy_from_slice(g.as_slice());
+        set.push(&row[..n], *c);
     }
-}
-
-fn clamp3<T: Real>(a: Vec3<T>, lo: &Vec3<T>, hi: &Vec3<T>) -> Vec3<T> {
-    Vec3::new(clamp(a.x, lo.x, hi.x), clamp(a.y, lo.y, hi.y), clamp(a.z, lo.z, hi.z))
 }
 
 #[cfg(test)]
@@ -558,12 +617,77 @@ mod tests {
     }
 
     #[test]
+    fn a_recoverable_approach_is_feasible_with_the_braking_barrier_only() {
+        // 10 m apart, closing at 5 m/s, D = 2 m, |a_k| <= 1 each: braking at 2 m/s^2 together
+        // stops the pair in 6.25 m < 8 m, so a safe command exists; the ECBF at rate 0.5 asks
+        // each drone for 1.5 m/s^2 (rhs = 1 (-5) + 0.25 (8) = -3, half) and is infeasible
+        let sensed = [SensedNeighbour {
+            id: 1,
+            relative_position: Vec3::new(-10.0, 0.0, 0.0),
+            relative_velocity: Vec3::new(5.0, 0.0, 0.0),
+        }];
+        let obs = Observation {
+            sensed: &sensed,
+            ..Observation::alone(0.0, OwnState::new(Vec3::zeros(), Vec3::new(2.5, 0.0, 0.0)))
+        };
+        let (lo, hi) = bounds(1.0);
+        let params =
+            CbfFilterParams { safety_distance: 2.0, rate: 0.5, braking_acceleration: 1.0, ..Default::default() };
+        let mut ecbf = CbfFilter::<f64, 16>::new(params).unwrap();
+        assert!(ecbf.filter(&obs, Vec3::zeros(), lo, hi).infeasible);
+        let mut braking =
+            CbfFilter::<f64, 16>::new(CbfFilterParams { barrier: BarrierKind::Braking, ..params }).unwrap();
+        let c = braking.filter(&obs, Vec3::zeros(), lo, hi);
+        assert!(!c.infeasible && c.status == SafetyStatus::Filtered, "{c:?}");
+        // the half-space: -n^T a <= 1/2 (0.5 h + 2 (-5) / sqrt(32)), h = sqrt(32) - 5
+        let root = 32f64.sqrt();
+        let bound = 0.5 * (0.5 * (root - 5.0) - 10.0 / root);
+        assert!((c.acceleration.x - bound).abs() < 1e-9, "{:?} vs {bound}", c.acceleration);
+        assert!(c.acceleration.x >= -1.0);
+    }
+
+    #[test]
+    fn a_general_polytope_bounds_the_command_and_the_brake() {
+        // the box |a_k| <= 1 rotated by 45 degrees about z, as six general rows
+        let h = core::f64::consts::FRAC_1_SQRT_2;
+        let axes = [Vec3::new(h, h, 0.0), Vec3::new(-h, h, 0.0), Vec3::z()];
+        let mut bound = InputPolytope::empty();
+        for e in axes {
+            bound.push(e, 1.0);
+            bound.push(-e, 1.0);
+        }
+        let own = OwnState::new(Vec3::zeros(), Vec3::new(3.0, 0.0, 0.0));
+        let mut f = filter::<f64>();
+        let c = f.filter_in(&Observation::alone(0.0, own), Vec3::new(5.0, 0.0, 0.0), &bound);
+        // the closest point of the rotated box to (5, 0, 0) is its corner (sqrt 2, 0, 0)
+        assert!((c.acceleration - Vec3::new(2f64.sqrt(), 0.0, 0.0)).norm() < 1e-9, "{:?}", c.acceleration);
+        assert!(bound.violation(&c.acceleration) <= 1e-9);
+        // infeasible with the brake fallback: the point of the polytope farthest against v
+        let sensed = [SensedNeighbour {
+            id: 1,
+            relative_position: Vec3::new(-3.0, 0.0, 0.0),
+            relative_velocity: Vec3::new(10.0, 0.0, 0.0),
+        }];
+        let obs = Observation { sensed: &sensed, ..Observation::alone(0.0, own) };
+        let mut brake = CbfFilter::<f64, 16>::new(CbfFilterParams {
+            safety_distance: 2.0,
+            fallback: InfeasibleFallback::Brake,
+            ..Default::default()
+        })
+        .unwrap();
+        let c = brake.filter_in(&obs, Vec3::zeros(), &bound);
+        assert!(c.infeasible && c.status == SafetyStatus::Brake);
+        assert!((c.acceleration - Vec3::new(-(2f64.sqrt()), 0.0, 0.0)).norm() < 1e-6, "{:?}", c.acceleration);
+    }
+
+    #[test]
     fn bad_parameters_are_refused() {
         let bad = |p: CbfFilterParams<f64>| CbfFilter::<f64, 16>::new(p).is_err();
         assert!(bad(CbfFilterParams { safety_distance: 0.0, ..Default::default() }));
         assert!(bad(CbfFilterParams { share: 1.5, ..Default::default() }));
         assert!(bad(CbfFilterParams { rate: f64::NAN, ..Default::default() }));
         assert!(bad(CbfFilterParams { max_iterations: 0, ..Default::default() }));
+        assert!(bad(CbfFilterParams { braking_acceleration: 0.0, ..Default::default() }));
         assert!(CbfFilter::<f64, 4>::new(CbfFilterParams::default()).is_err());
     }
 }

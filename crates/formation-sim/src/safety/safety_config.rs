@@ -1,10 +1,13 @@
 //! The `[safety]` section: the CBF safety filter around every drone's controller.
 
-use formation_core::safety::{CbfFilterParams, InfeasibleFallback};
+use formation_core::safety::{BarrierKind, CbfFilterParams, InfeasibleFallback};
 use serde::{Deserialize, Serialize};
 
+use formation_core::control::SaturationScope;
+use formation_core::model::{FixedWingParams, ThrustLoadBankModel};
+
 use crate::ConfigError;
-use crate::scenario::{PlantConfig, Scenario};
+use crate::scenario::{ControllerConfig, PlantConfig, Scenario};
 
 /// Which filter runs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -65,6 +68,14 @@ pub struct SafetyConfig {
     /// iteration budget of the core QP solver [-]
     #[serde(default = "max_iterations")]
     pub max_iterations: u16,
+    /// `"exponential"` (default: the second-order ECBF) or `"braking"` (Wang, Ames and
+    /// Egerstedt's bound-aware `sqrt(2 (a_i + a_j)(|p| - D)) + n^T v`, `h' >= -rate h`)
+    #[serde(default)]
+    pub barrier: BarrierKind,
+    /// braking acceleration each drone's bound guarantees, `a_i` of the braking barrier
+    /// [m/s^2]; default: `max_force` over the heaviest drone's mass
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub braking_acceleration: Option<f64>,
 }
 
 fn one() -> f64 {
@@ -89,6 +100,21 @@ pub struct ResolvedSafety {
     pub max_force: f64,
     /// the solver
     pub solver: SolverKind,
+    /// on P0's fixed-wing point mass: the airframe (its mass set per drone) and whether
+    /// the bound is around the trim (`saturation_scope = "manoeuvre"`) or the whole input
+    pub wind_axis: Option<WindAxisBound>,
+    /// on P3's fixed-wing (`[plant.fixed_wing_load_factor]`): its model and `T, n, phi` bounds
+    /// (mass: the first drone's; each wrapper sets its own)
+    pub thrust_load_bank: Option<ThrustLoadBankModel<f64>>,
+}
+
+/// The fixed-wing point mass's input, for filtering in inertial acceleration.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WindAxisBound {
+    /// the airframe (mass: the first drone's; each wrapper sets its own)
+    pub airframe: FixedWingParams<f64>,
+    /// true: `|F_k - trim_k| <= max_force`; false: `|F_k| <= max_force`
+    pub around_trim: bool,
 }
 
 impl SafetyConfig {
@@ -98,15 +124,44 @@ impl SafetyConfig {
         if self.filter == FilterKind::None {
             return Ok(None);
         }
-        if !matches!(s.plant, PlantConfig::DoubleIntegrator(_)) {
-            return Err(ConfigError::new(
-                "filter",
-                format!(
-                    "the CBF filter acts on inertial forces of a double integrator: it needs `[plant.double_integrator]`, not `{}` (docs/safety.md, \"Which plants\")",
-                    s.plant.name()
-                ),
-            ));
-        }
+        let first_mass = s.agents.first().map_or(1.0, |a| a.mass);
+        let thrust_load_bank = match &s.plant {
+            PlantConfig::FixedWingLoadFactor(c) if c.load_factor[0] <= 0.0 => Some(c.model(first_mass)),
+            PlantConfig::FixedWingLoadFactor(_) => {
+                return Err(ConfigError::new(
+                    "filter",
+                    "on `[plant.fixed_wing_load_factor]` the filter's inner polytope needs zero lift to be reachable: `load_factor` must start at or below 0",
+                ));
+            }
+            _ => None,
+        };
+        let wind_axis = match (&s.plant, &s.controller) {
+            (PlantConfig::DoubleIntegrator(_) | PlantConfig::FixedWingLoadFactor(_), _) => None,
+            (PlantConfig::FixedWingPointMass(plant), ControllerConfig::CollisionFreeFormation(c)) => {
+                Some(WindAxisBound {
+                    airframe: plant.airframe(s.agents.first().map_or(1.0, |a| a.mass)),
+                    around_trim: c.saturation_scope == SaturationScope::Manoeuvre,
+                })
+            }
+            (PlantConfig::FixedWingPointMass(_), c) => {
+                return Err(ConfigError::new(
+                    "filter",
+                    format!(
+                        "on `[plant.fixed_wing_point_mass]` the CBF filter maps P0's wind-axis force command to inertial acceleration: it needs `[controller.collision_free_formation]`, not `{}`",
+                        c.name()
+                    ),
+                ));
+            }
+            _ => {
+                return Err(ConfigError::new(
+                    "filter",
+                    format!(
+                        "the CBF filter acts on inertial accelerations: it supports `[plant.double_integrator]`, `[plant.fixed_wing_point_mass]` and `[plant.fixed_wing_load_factor]`, not `{}` (docs/safety.md, \"Which plants\")",
+                        s.plant.name()
+                    ),
+                ));
+            }
+        };
         let safety_distance = match self.safety_distance.or(s.controller.safety_distance()) {
             Some(d) => d,
             None => {
@@ -118,6 +173,8 @@ impl SafetyConfig {
         };
         let max_force = match self.max_force.or(s.controller.command_limit().map(|f| f / 3f64.sqrt())) {
             Some(f) => f,
+            // P3's fixed-wing: the bound is its T, n, phi limits, not a force box
+            None if thrust_load_bank.is_some() => 1.0,
             None => {
                 return Err(ConfigError::new(
                     "max_force",
@@ -131,7 +188,24 @@ impl SafetyConfig {
             }
         }
         let lightest = s.agents.iter().map(|a| a.mass).fold(f64::INFINITY, f64::min);
-        let neighbour = self.neighbour_max_acceleration.unwrap_or(3f64.sqrt() * max_force / lightest);
+        let heaviest = s.agents.iter().map(|a| a.mass).fold(0.0, f64::max);
+        let (neighbour, braking) = match &thrust_load_bank {
+            None => (3f64.sqrt() * max_force / lightest, max_force / heaviest),
+            Some(m) => {
+                // |a + g e_z| <= g n_max (normal) + T_max / m (path): a bound on any neighbour's
+                if self.barrier == formation_core::safety::BarrierKind::Braking && self.braking_acceleration.is_none() {
+                    return Err(ConfigError::new(
+                        "braking_acceleration",
+                        "on `[plant.fixed_wing_load_factor]` the braking barrier needs the braking acceleration its T, n, phi bounds guarantee: give it here (docs/safety.md)",
+                    ));
+                }
+                let g = m.airframe.gravity;
+                let l = &m.limits;
+                (g * (l.load_factor[1].abs().max(l.load_factor[0].abs()) + 1.0) + l.thrust[1] / lightest, 1.0)
+            }
+        };
+        let neighbour = self.neighbour_max_acceleration.unwrap_or(neighbour);
+        let braking = self.braking_acceleration.unwrap_or(braking);
         let params = CbfFilterParams {
             safety_distance,
             obstacle_clearance: self.obstacle_clearance,
@@ -141,15 +215,18 @@ impl SafetyConfig {
             fallback: self.fallback,
             slack_weight: self.slack_weight,
             max_iterations: self.max_iterations,
+            barrier: self.barrier,
+            braking_acceleration: braking,
         };
         formation_core::safety::CbfFilter::<f64, FILTER_CAPACITY>::new(params).map_err(|e| {
             let key = match e.parameter() {
                 "neighbour_max_acceleration" if self.neighbour_max_acceleration.is_none() => "max_force",
+                "braking_acceleration" if self.braking_acceleration.is_none() => "max_force",
                 k => k,
             };
             ConfigError::new(key, e.to_string())
         })?;
-        Ok(Some(ResolvedSafety { params, max_force, solver: self.solver }))
+        Ok(Some(ResolvedSafety { params, max_force, solver: self.solver, wind_axis, thrust_load_bank }))
     }
 }
 
