@@ -48,6 +48,18 @@ pub enum ClaimMetric {
     SpeedErrorFinal,
     /// P3: time after which every observer's velocity error stays below 0.1 m/s [s]
     ObserverSettlingTime,
+    /// P2: drone-steps with a position or attitude error on or outside its envelope [-]
+    EnvelopeViolations,
+    /// P2: closest any drone came to the load [m]
+    MinLoadDistance,
+    /// P2: smallest tension of any cable over the run [N] (below 0: a cable went slack)
+    MinCableTension,
+    /// P2: largest `|zeta_l - zeta_l^d|`, the load against its reference [m]
+    LoadErrorMax,
+    /// P2 Table 4: mean over drones and steps of `|zeta_l^d + delta_i - zeta_i|^2` [m^2]
+    PositionMse,
+    /// P2 Table 4: mean over drones and steps of the squared attitude error [rad^2]
+    AttitudeMse,
 }
 
 impl ClaimMetric {
@@ -57,6 +69,18 @@ impl ClaimMetric {
             ClaimMetric::SyncErrorMaxAfter
                 | ClaimMetric::DisturbanceErrorMaxAfter
                 | ClaimMetric::FormationErrorMaxAfter
+        )
+    }
+
+    fn needs_load(self) -> bool {
+        matches!(
+            self,
+            ClaimMetric::EnvelopeViolations
+                | ClaimMetric::MinLoadDistance
+                | ClaimMetric::MinCableTension
+                | ClaimMetric::LoadErrorMax
+                | ClaimMetric::PositionMse
+                | ClaimMetric::AttitudeMse
         )
     }
 
@@ -123,6 +147,9 @@ pub struct ClaimResult {
 impl ClaimConfig {
     /// Checks the claim's shape; paths are relative to this claim.
     pub fn validate(&self, s: &Scenario) -> Result<(), ConfigError> {
+        if self.metric.needs_load() && !matches!(s.plant, crate::scenario::PlantConfig::QuadrotorSlungLoad(_)) {
+            return Err(ConfigError::new("metric", "this metric measures a slung load: it needs `[plant.quadrotor_slung_load]`"));
+        }
         if self.metric.needs_leader() && s.leader.is_none() {
             return Err(ConfigError::new("metric", "this metric measures against the virtual leader: add `[leader]`"));
         }
@@ -176,6 +203,20 @@ impl ClaimConfig {
         Some(self.check_measured(measured))
     }
 
+    /// P2: the claim checked against a run's load figures, if its metric is one of them.
+    pub fn check_payload(&self, p: &crate::payload_watch::PayloadSummary) -> Option<ClaimResult> {
+        let measured = match self.metric {
+            ClaimMetric::EnvelopeViolations => p.position_envelope_violations + p.attitude_envelope_violations,
+            ClaimMetric::MinLoadDistance => p.min_load_distance,
+            ClaimMetric::MinCableTension => p.min_cable_tension,
+            ClaimMetric::LoadErrorMax => p.max_load_error,
+            ClaimMetric::PositionMse => p.position_mse,
+            ClaimMetric::AttitudeMse => p.attitude_mse,
+            _ => return None,
+        };
+        Some(self.check_measured(measured))
+    }
+
     /// The claim against a measured value.
     pub fn check_measured(&self, measured: f64) -> ClaimResult {
         let (comparison, bound, pass) = match (self.above, self.below) {
@@ -210,6 +251,13 @@ pub fn measure(metric: ClaimMetric, after: f64, band: f64, m: &RunMetrics) -> f6
         | ClaimMetric::MinObstacleClearance
         | ClaimMetric::SpeedErrorFinal
         | ClaimMetric::ObserverSettlingTime => f64::NAN,
+        // P2's from the load figures (`ClaimConfig::check_payload`)
+        ClaimMetric::EnvelopeViolations
+        | ClaimMetric::MinLoadDistance
+        | ClaimMetric::MinCableTension
+        | ClaimMetric::LoadErrorMax
+        | ClaimMetric::PositionMse
+        | ClaimMetric::AttitudeMse => f64::NAN,
         ClaimMetric::MinPairwiseDistance => series.iter().map(|p| p.min_distance).fold(f64::INFINITY, f64::min),
         ClaimMetric::SyncErrorFinal => series.last().map_or(f64::NAN, |p| p.sync_error),
         ClaimMetric::SyncErrorRatio => match (series.first(), series.last()) {

@@ -15,6 +15,7 @@ pub mod error;
 pub mod integrate;
 pub mod metrics;
 pub mod network;
+pub mod payload_watch;
 pub mod plant;
 pub mod record;
 pub mod report;

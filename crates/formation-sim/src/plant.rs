@@ -8,6 +8,7 @@ pub mod fixed_wing_point_mass;
 pub mod kinematic_fixed_wing;
 pub mod quadrotor;
 pub mod quadrotor_slung_load;
+pub mod slung_load_reading;
 pub mod swarm;
 
 use formation_core::{Actuation, OwnState, Vec3};

@@ -8,6 +8,7 @@
 //! | `/swarm/state` | `formation.SwarmState` | every agent's state, command, command terms and flags, as `(N, 3)` rows |
 //! | `/metrics` | `formation.Metrics` | minimum distance and pair, sync error, formation error, disturbance errors, links |
 //! | `/meta` | `formation.Meta` | once, at t = 0: the [`RecordMeta`] (also the metadata record `formation`) |
+//! | `/payload` | `formation.Payload` | P2 only (a slung load): load state and reference, cable tensions and slack flags, the parts of the true disturbance |
 //!
 //! Log and publish times are the simulation time in nanoseconds. The file has zstd chunks
 //! (the mcap crate's default), message indexes and a summary section.
@@ -25,6 +26,7 @@ mod foxglove;
 mod frame;
 mod meta;
 mod metrics;
+mod payload;
 mod reader;
 mod recorder;
 mod schema;
@@ -36,6 +38,9 @@ pub use foxglove::{BODY_DIAMETER, SCENE_UPDATE};
 pub use frame::{AgentFrame, Frame, MetricsFrame};
 pub use meta::{META, METADATA_NAME, RecordMeta};
 pub use metrics::METRICS;
+pub use payload::{PAYLOAD, PayloadFrame};
 pub use reader::{LogMeta, MetricsRow, ReadError, Rows, RunLog};
-pub use recorder::{META_TOPIC, METRICS_TOPIC, RecordStats, Recorder, SCENE_TOPIC, SWARM_STATE_TOPIC};
+pub use recorder::{
+    META_TOPIC, METRICS_TOPIC, PAYLOAD_TOPIC, RecordStats, Recorder, SCENE_TOPIC, SWARM_STATE_TOPIC,
+};
 pub use swarm_state::SWARM_STATE;

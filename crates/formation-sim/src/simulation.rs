@@ -71,6 +71,8 @@ pub struct Simulation {
     use_index: bool,
     /// scratch of the grid queries
     near: Vec<u32>,
+    /// P2: the load and its cables, when the plant carries one
+    payload: Option<crate::payload_watch::PayloadWatch>,
 }
 
 /// What drone `i` observes at the current time, owned (see [`Simulation::observation`]).
@@ -115,6 +117,7 @@ impl Simulation {
         };
         let dt = settings.control_period;
         let fencing = crate::world::FencingScene::new(&scenario)?;
+        let payload = crate::payload_watch::PayloadWatch::new(&scenario);
         Ok(Self {
             steps: settings.steps(),
             record_every: settings.record_every(),
@@ -156,6 +159,7 @@ impl Simulation {
             grid: CellGrid::new(),
             use_index: n >= agent_ticks::SPATIAL_INDEX_MIN_AGENTS,
             near: Vec::new(),
+            payload,
         })
     }
 
@@ -197,6 +201,11 @@ impl Simulation {
     /// The metrics accumulated so far.
     pub fn metrics(&self) -> &RunMetrics {
         &self.metrics
+    }
+
+    /// P2: the load and its cables watched so far, when the plant carries a load.
+    pub fn payload(&self) -> Option<&crate::payload_watch::PayloadWatch> {
+        self.payload.as_ref()
     }
 
     /// P3: the target, obstacles and fencing metrics, when the scenario has a `[target]`.
@@ -379,8 +388,12 @@ impl Simulation {
             self.time(),
         );
         summary.safety = crate::safety::SafetySummary::of(self.controllers.iter().filter_map(|c| c.safety()));
-        Ok(match self.fencing.as_ref() {
+        let summary = match self.fencing.as_ref() {
             Some(f) => summary.with_fencing(&self.scenario, f.metrics()),
+            None => summary,
+        };
+        Ok(match self.payload.as_ref() {
+            Some(p) => summary.with_payload(&self.scenario, p.summary()),
             None => summary,
         })
     }
@@ -438,6 +451,9 @@ impl Simulation {
             }
             self.metrics.sample_formation(t, &self.formation_samples);
         }
+        if let Some(w) = self.payload.as_mut() {
+            w.sample(t, &self.plant, &self.x, &self.inputs, &self.world, &self.positions, &self.ticks);
+        }
     }
 
     fn record_frame(&mut self, t: f64) -> Result<(), SimError> {
@@ -489,6 +505,9 @@ impl Simulation {
         };
         if let Some(r) = self.recorder.as_mut() {
             r.write(&Frame { time: t, agents, metrics })?;
+            if let Some(p) = self.payload.as_ref().and_then(|w| w.frame(t)) {
+                r.write_payload(&p)?;
+            }
         }
         Ok(())
     }

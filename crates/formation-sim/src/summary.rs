@@ -48,6 +48,9 @@ pub struct Summary {
     /// what the safety filters did (runs with `[safety] filter = "cbf"`)
     #[serde(skip_serializing_if = "Option::is_none")]
     pub safety: Option<crate::safety::SafetySummary>,
+    /// P2: the load, its cables (tensions, slack events) and the envelopes
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub payload: Option<crate::payload_watch::PayloadSummary>,
 }
 
 impl Summary {
@@ -80,6 +83,7 @@ impl Summary {
             integration,
             fencing: None,
             safety: None,
+            payload: None,
         }
     }
 
@@ -94,6 +98,19 @@ impl Summary {
         self.claims_passed = self.claims.iter().filter(|c| c.pass).count();
         self.claims_failed = self.claims.len() - self.claims_passed;
         self.fencing = Some(f);
+        self
+    }
+
+    /// Adds P2's load figures and checks the scenario's P2 claims against them.
+    pub fn with_payload(mut self, scenario: &Scenario, payload: crate::payload_watch::PayloadSummary) -> Self {
+        for (c, result) in scenario.claims.iter().zip(self.claims.iter_mut()) {
+            if let Some(r) = c.check_payload(&payload) {
+                *result = r;
+            }
+        }
+        self.claims_passed = self.claims.iter().filter(|c| c.pass).count();
+        self.claims_failed = self.claims.len() - self.claims_passed;
+        self.payload = Some(payload);
         self
     }
 

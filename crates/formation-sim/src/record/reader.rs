@@ -6,7 +6,8 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
-use super::recorder::{META_TOPIC, METRICS_TOPIC, SWARM_STATE_TOPIC};
+use super::PayloadFrame;
+use super::recorder::{META_TOPIC, METRICS_TOPIC, PAYLOAD_TOPIC, SWARM_STATE_TOPIC};
 
 /// A log that cannot be read back.
 #[derive(Debug, thiserror::Error)]
@@ -81,6 +82,43 @@ struct StateMessage {
     saturated: Vec<bool>,
 }
 
+#[derive(Deserialize)]
+struct PayloadMessage {
+    time: f64,
+    slack: Vec<bool>,
+    slack_count: usize,
+    load_position: [Option<f64>; 3],
+    load_velocity: [Option<f64>; 3],
+    #[serde(default)]
+    load_reference: Option<[Option<f64>; 3]>,
+    tensions: Vec<Option<f64>>,
+    cable_lengths: Vec<Option<f64>>,
+    cable_forces: Vec<[Option<f64>; 3]>,
+    wind: [Option<f64>; 3],
+    fault_forces: Vec<[Option<f64>; 3]>,
+    downwash: [Option<f64>; 3],
+}
+
+impl PayloadMessage {
+    fn frame(self) -> PayloadFrame {
+        let numbers = |v: Vec<Option<f64>>| v.into_iter().map(|x| x.unwrap_or(f64::NAN)).collect();
+        PayloadFrame {
+            time: self.time,
+            slack: self.slack,
+            slack_count: self.slack_count,
+            load_position: row(&self.load_position),
+            load_velocity: row(&self.load_velocity),
+            load_reference: self.load_reference.as_ref().map(row),
+            tensions: numbers(self.tensions),
+            cable_lengths: numbers(self.cable_lengths),
+            cable_forces: self.cable_forces.iter().map(row).collect(),
+            wind: row(&self.wind),
+            fault_forces: self.fault_forces.iter().map(row).collect(),
+            downwash: row(&self.downwash),
+        }
+    }
+}
+
 /// Rows of `[x, y, z]`, one per agent, one row set per frame.
 pub type Rows = Vec<Vec<[f64; 3]>>;
 
@@ -111,6 +149,8 @@ pub struct RunLog {
     pub saturated: Vec<Vec<bool>>,
     /// the `/metrics` messages
     pub metrics: Vec<MetricsRow>,
+    /// P2: the `/payload` messages, `null`s as NaN (empty for a run without a load)
+    pub payload: Vec<PayloadFrame>,
 }
 
 fn row(v: &[Option<f64>; 3]) -> [f64; 3] {
@@ -137,6 +177,9 @@ impl RunLog {
             match topic {
                 META_TOPIC => log.meta = Some(serde_json::from_slice(&message.data).map_err(parse_error)?),
                 METRICS_TOPIC => log.metrics.push(serde_json::from_slice(&message.data).map_err(parse_error)?),
+                PAYLOAD_TOPIC => log.payload.push(
+                    serde_json::from_slice::<PayloadMessage>(&message.data).map_err(parse_error)?.frame(),
+                ),
                 SWARM_STATE_TOPIC => {
                     let s: StateMessage = serde_json::from_slice(&message.data).map_err(parse_error)?;
                     log.times.push(s.time);

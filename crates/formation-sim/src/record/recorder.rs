@@ -12,6 +12,7 @@ use serde::Serialize;
 use super::foxglove::{SCENE_UPDATE, scene_update, scene_update_schema};
 use super::meta::{META, METADATA_NAME, meta_schema};
 use super::metrics::{METRICS, Metrics, metrics_schema};
+use super::payload::{PAYLOAD, PayloadFrame, payload_schema};
 use super::schema::to_text;
 use super::swarm_state::{SWARM_STATE, SwarmState, swarm_state_schema};
 use super::time::{Stamp, nanos};
@@ -25,6 +26,8 @@ pub const SWARM_STATE_TOPIC: &str = "/swarm/state";
 pub const METRICS_TOPIC: &str = "/metrics";
 /// Topic of the run's description (`formation.Meta`), one message at t = 0.
 pub const META_TOPIC: &str = "/meta";
+/// Topic of P2's load and cables (`formation.Payload`), only in runs that carry a load.
+pub const PAYLOAD_TOPIC: &str = "/payload";
 
 /// Message encoding of every channel.
 const MESSAGE_ENCODING: &str = "json";
@@ -58,12 +61,13 @@ impl core::fmt::Debug for Recorder {
     }
 }
 
-/// Channel ids of the four topics.
+/// Channel ids of the four topics (and of `/payload`, once it has a message).
 struct Channels {
     meta: u16,
     scene: u16,
     state: u16,
     metrics: u16,
+    payload: Option<u16>,
 }
 
 /// What [`Recorder::finish`] wrote.
@@ -105,6 +109,7 @@ impl Recorder {
             scene: channel(SCENE_TOPIC, SCENE_UPDATE, scene_update_schema())?,
             state: channel(SWARM_STATE_TOPIC, SWARM_STATE, swarm_state_schema(meta.agent_count, &meta.term_names))?,
             metrics: channel(METRICS_TOPIC, METRICS, metrics_schema())?,
+            payload: None,
         };
         Ok(Self {
             sink: Sink { path: path.to_path_buf(), writer, buffer: Vec::new() },
@@ -141,6 +146,36 @@ impl Recorder {
         self.last_nanos = Some(log_time);
         self.frames = self.frames.wrapping_add(1);
         Ok(())
+    }
+
+    /// Writes P2's `/payload` message for the frame just written (same time); the channel and
+    /// its schema are added on the first call, so a run without a load has no such channel.
+    pub fn write_payload(&mut self, payload: &PayloadFrame) -> Result<(), RecordError> {
+        let path = self.sink.path.clone();
+        let invalid = |reason: String| RecordError::InvalidFrame { path: path.clone(), time: payload.time, reason };
+        let log_time = nanos(payload.time).filter(|t| Some(*t) == self.last_nanos);
+        let Some(log_time) = log_time else {
+            return Err(invalid("a payload message goes with the frame just written, at its time".into()));
+        };
+        let cables = payload.tensions.len();
+        let per_cable = [payload.slack.len(), payload.cable_lengths.len(), payload.cable_forces.len()];
+        if cables != self.meta.agent_count || per_cable.iter().chain([&payload.fault_forces.len()]).any(|l| *l != cables) {
+            return Err(invalid(format!("one cable per drone expected ({} drones)", self.meta.agent_count)));
+        }
+        let channel = match self.channels.payload {
+            Some(c) => c,
+            None => {
+                let writer = &mut self.sink.writer;
+                let schema = writer
+                    .add_schema(PAYLOAD, SCHEMA_ENCODING, &to_text(&payload_schema(cables)))
+                    .map_err(|e| RecordError::mcap(&path, e))?;
+                let c = writer
+                    .add_channel(schema, PAYLOAD_TOPIC, MESSAGE_ENCODING, &BTreeMap::new())
+                    .map_err(|e| RecordError::mcap(&path, e))?;
+                *self.channels.payload.insert(c)
+            }
+        };
+        self.sink.message(channel, PAYLOAD_TOPIC, self.frames.wrapping_sub(1), log_time, payload)
     }
 
     /// Writes the summary section and the footer, and closes the file.

@@ -64,6 +64,13 @@ pub(crate) fn optional_vec3_rows(len: usize, description: &str) -> Value {
     array_of_len(row, len, description)
 }
 
+/// One `[x, y, z]`, each number `null` where it was not finite.
+pub(crate) fn vec3(description: &str) -> Value {
+    let mut v = nullable_vec3();
+    v["description"] = description.into();
+    v
+}
+
 /// `[x, y, z]` with each number `null` where it was not finite.
 fn nullable_vec3() -> Value {
     json!({
