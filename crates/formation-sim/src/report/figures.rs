@@ -33,7 +33,7 @@ fn quantile(values: &mut Vec<f64>, q: f64) -> f64 {
 }
 
 /// Per-frame percentile band (5th to 95th) and median of `value(frame, agent)`.
-fn envelope(times: &[f64], n: usize, value: impl Fn(usize, usize) -> f64, name: &str, c: &str) -> (Band, Series) {
+pub(super) fn envelope(times: &[f64], n: usize, value: impl Fn(usize, usize) -> f64, name: &str, c: &str) -> (Band, Series) {
     let mut lower = Vec::with_capacity(times.len());
     let mut upper = Vec::with_capacity(times.len());
     let mut median = Vec::with_capacity(times.len());
@@ -48,6 +48,12 @@ fn envelope(times: &[f64], n: usize, value: impl Fn(usize, usize) -> f64, name: 
     let band = Band { name: format!("{name}: 5th-95th percentile"), x: times.to_vec(), lower, upper, color: c.into() };
     let line = Series::new(format!("{name}: median"), times.iter().copied().zip(median).collect(), c);
     (band, line)
+}
+
+/// The isometric projection of the 3D views: `((x - y) cos 30°, z + (x + y) sin 30°)`.
+pub(super) fn isometric(p: [f64; 3]) -> (f64, f64) {
+    let c = 30f64.to_radians();
+    ((p[0] - p[1]) * c.cos(), p[2] + (p[0] + p[1]) * c.sin())
 }
 
 /// Agents drawn as lines: all of them, or an even subset of `max`.
@@ -89,10 +95,7 @@ pub fn run_figures(log: &RunLog) -> Vec<Figure> {
             "Trajectories, 3D (isometric projection)",
             ("(x - y) cos 30° [m]", "z + (x + y) sin 30° [m]"),
             true,
-            |p| {
-                let c = 30f64.to_radians();
-                ((p[0] - p[1]) * c.cos(), p[2] + (p[0] + p[1]) * c.sin())
-            },
+            isometric,
         ),
         distances(log),
         velocity_errors(log),
