@@ -137,13 +137,19 @@ fn run_cli(cli: Cli) -> Result<ExitCode> {
                 .with_context(|| format!("{}: cannot create the output folder", out.display()))?;
             if formation_sim::compare_slung_load::applies(&scenario) {
                 use formation_sim::compare_slung_load as p2;
-                let rows = p2::compare_slung_load(&scenario, &controllers)?;
+                let logs = out.join("compare");
+                std::fs::create_dir_all(&logs)
+                    .with_context(|| format!("{}: cannot create the log folder", logs.display()))?;
+                let rows = p2::compare_slung_load_recorded(&scenario, &controllers, Some(&logs))?;
                 print!("{}", p2::to_markdown(&rows));
                 for (name, text) in [("compare.csv", p2::to_csv(&rows)), ("compare.md", p2::to_markdown(&rows))] {
                     let path = out.join(name);
                     std::fs::write(&path, text).with_context(|| format!("{}: cannot write", path.display()))?;
                     println!("  {}", path.display());
                 }
+                let page = out.join("compare.html");
+                formation_sim::report::write_slung_load_compare_report(&scenario, &rows, &logs, &page)?;
+                println!("  {}", page.display());
                 return Ok(ExitCode::SUCCESS);
             }
             let logs = out.join("compare");

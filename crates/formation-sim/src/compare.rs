@@ -179,16 +179,26 @@ pub fn compare_recorded(
     log_dir: Option<&std::path::Path>,
 ) -> Result<Comparison, CompareError> {
     let c = s.compare.as_ref().ok_or(CompareError::NoSection)?;
-    let wanted: Vec<String> =
-        if labels.is_empty() { c.labels().iter().map(|l| l.to_string()).collect() } else { labels.to_vec() };
-    let mut rows = Vec::with_capacity(wanted.len());
-    for label in &wanted {
-        let variant =
-            s.variant(label).ok_or_else(|| CompareError::UnknownLabel(label.clone(), c.labels().join(", ")))?;
+    let mut rows = Vec::new();
+    for (label, variant) in variants(s, labels)? {
         let log = log_dir.map(|d| d.join(format!("{label}.mcap")));
-        rows.push(run_row(label, variant, c, source, log).map_err(|e| CompareError::Run(label.clone(), e))?);
+        rows.push(run_row(&label, variant, c, source, log).map_err(|e| CompareError::Run(label.clone(), e))?);
     }
     Ok(Comparison { scenario: s.name.clone(), band: c.band, bound_after: c.bound_after, rows })
+}
+
+/// The scenarios of comparison labels `labels` (all, the own controller first, when empty).
+pub fn variants(s: &Scenario, labels: &[String]) -> Result<Vec<(String, Scenario)>, CompareError> {
+    let c = s.compare.as_ref().ok_or(CompareError::NoSection)?;
+    let wanted: Vec<String> =
+        if labels.is_empty() { c.labels().iter().map(|l| l.to_string()).collect() } else { labels.to_vec() };
+    wanted
+        .into_iter()
+        .map(|label| match s.variant(&label) {
+            Some(v) => Ok((label, v)),
+            None => Err(CompareError::UnknownLabel(label, c.labels().join(", "))),
+        })
+        .collect()
 }
 
 fn run_row(

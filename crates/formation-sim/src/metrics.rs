@@ -16,7 +16,7 @@ pub use fencing::{FencingBounds, FencingMetrics, FencingPoint, FencingStep, Fenc
 pub use formation_error::{FormationMetrics, FormationPoint, FormationSample, FormationSummary};
 pub use pairwise::{ClosestPair, closest_pair};
 pub use run_metrics::{RunMetrics, RunMetricsSummary, SeriesPoint};
-pub use slung_load_trace::{SlungLoadTrace, record_slung_load};
+pub use slung_load_trace::{SlungLoadTrace, record_slung_load, record_slung_load_with};
 pub use step_response::{StepResponse, step_response};
 pub use sync_error::{max_velocity_error, sync_error};
 pub use tracking::{Table4Row, TrackingTrace, record_tracking};

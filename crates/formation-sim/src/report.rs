@@ -98,3 +98,20 @@ pub fn write_compare_report(
     let html = compare_page::compare_page(table, &logs, seed);
     std::fs::write(out, html).map_err(|source| ReportError::Io { path: out.to_path_buf(), source })
 }
+
+/// Writes P2's `formation compare` page to `out`: Table 4's `rows` and the curves of the runs
+/// recorded as `<log_dir>/<label>.mcap`, one per row, of `scenario` (its formation offsets).
+pub fn write_slung_load_compare_report(
+    scenario: &Scenario,
+    rows: &[crate::compare_slung_load::SlungLoadRow],
+    log_dir: &Path,
+    out: &Path,
+) -> Result<(), ReportError> {
+    let logs = rows
+        .iter()
+        .map(|r| Ok((r.label.clone(), RunLog::read(&log_dir.join(format!("{}.mcap", r.label)))?)))
+        .collect::<Result<Vec<_>, ReadError>>()?;
+    let offsets: Vec<[f64; 3]> = scenario.agents.iter().map(|a| a.offset().into()).collect();
+    let html = compare_page::slung_load_compare_page(&scenario.name, rows, &logs, &offsets, scenario.simulation.seed);
+    std::fs::write(out, html).map_err(|source| ReportError::Io { path: out.to_path_buf(), source })
+}

@@ -113,6 +113,11 @@ impl SlungLoadTrace {
 
 /// Runs a P2 scenario (plant `quadrotor_slung_load`, controller `slung_load_transport`) and records it.
 pub fn record_slung_load(scenario: Scenario) -> Result<SlungLoadTrace, SimError> {
+    record_slung_load_with(scenario, RunOptions::default())
+}
+
+/// [`record_slung_load`], with the run's `options` (an MCAP log, for the compare page).
+pub fn record_slung_load_with(scenario: Scenario, options: RunOptions) -> Result<SlungLoadTrace, SimError> {
     let PlantConfig::QuadrotorSlungLoad(plant_cfg) = scenario.plant.clone() else {
         return Err(ConfigError::new("plant", "a slung-load trace needs `[plant.quadrotor_slung_load]`").into());
     };
@@ -131,7 +136,7 @@ pub fn record_slung_load(scenario: Scenario) -> Result<SlungLoadTrace, SimError>
     let plant = QuadrotorSlungLoad::new((*plant_cfg).clone(), drones);
     let mut world =
         Disturbances::new(&scenario.disturbance, n, scenario.simulation.seed).map_err(|e| e.within("disturbance"))?;
-    let mut sim = Simulation::new(scenario, "<p2>", RunOptions::default())?;
+    let mut sim = Simulation::new(scenario, "<p2>", options)?;
     let mut tr = SlungLoadTrace { dt: sim.scenario().simulation.control_period, ..Default::default() };
     for v in [
         &mut tr.position_error,
@@ -185,5 +190,7 @@ pub fn record_slung_load(scenario: Scenario) -> Result<SlungLoadTrace, SimError>
             tr.position[i].push(pos[i]);
         }
     }
+    // closes the log, if there is one
+    sim.finish()?;
     Ok(tr)
 }
