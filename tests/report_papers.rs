@@ -16,6 +16,13 @@ fn assert_clean(html: &str, ids: &[&str]) {
         assert!(!html.contains(bad), "the page contains {bad}");
     }
     assert!(!html.contains("<script"), "the page must not need JavaScript");
+    let svgs = common::xml::svgs(html);
+    assert_eq!(svgs.len(), html.matches("<svg ").count());
+    for svg in svgs {
+        if let Err(e) = common::xml::well_formed(svg) {
+            panic!("an SVG is not well-formed XML: {e}\n{}", &svg[..svg.len().min(200)]);
+        }
+    }
 }
 
 #[test]

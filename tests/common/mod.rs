@@ -2,6 +2,8 @@
 
 #![allow(dead_code)]
 
+pub mod xml;
+
 use std::path::{Path, PathBuf};
 
 use formation_sim::{RunOptions, Scenario, Simulation, Summary};

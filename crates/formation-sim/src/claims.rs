@@ -148,7 +148,10 @@ impl ClaimConfig {
     /// Checks the claim's shape; paths are relative to this claim.
     pub fn validate(&self, s: &Scenario) -> Result<(), ConfigError> {
         if self.metric.needs_load() && !matches!(s.plant, crate::scenario::PlantConfig::QuadrotorSlungLoad(_)) {
-            return Err(ConfigError::new("metric", "this metric measures a slung load: it needs `[plant.quadrotor_slung_load]`"));
+            return Err(ConfigError::new(
+                "metric",
+                "this metric measures a slung load: it needs `[plant.quadrotor_slung_load]`",
+            ));
         }
         if self.metric.needs_leader() && s.leader.is_none() {
             return Err(ConfigError::new("metric", "this metric measures against the virtual leader: add `[leader]`"));

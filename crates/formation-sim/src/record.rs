@@ -40,7 +40,5 @@ pub use meta::{META, METADATA_NAME, RecordMeta};
 pub use metrics::METRICS;
 pub use payload::{PAYLOAD, PayloadFrame};
 pub use reader::{LogMeta, MetricsRow, ReadError, Rows, RunLog};
-pub use recorder::{
-    META_TOPIC, METRICS_TOPIC, PAYLOAD_TOPIC, RecordStats, Recorder, SCENE_TOPIC, SWARM_STATE_TOPIC,
-};
+pub use recorder::{META_TOPIC, METRICS_TOPIC, PAYLOAD_TOPIC, RecordStats, Recorder, SCENE_TOPIC, SWARM_STATE_TOPIC};
 pub use swarm_state::SWARM_STATE;

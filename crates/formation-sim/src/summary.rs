@@ -90,28 +90,27 @@ impl Summary {
     /// Adds P3's figures and checks the scenario's P3 claims against them.
     pub fn with_fencing(mut self, scenario: &Scenario, fencing: &crate::metrics::FencingMetrics) -> Self {
         let f = fencing.summary();
-        for (c, result) in scenario.claims.iter().zip(self.claims.iter_mut()) {
-            if let Some(r) = c.check_fencing(&f) {
-                *result = r;
-            }
-        }
-        self.claims_passed = self.claims.iter().filter(|c| c.pass).count();
-        self.claims_failed = self.claims.len() - self.claims_passed;
+        self.recheck(scenario, |c| c.check_fencing(&f));
         self.fencing = Some(f);
         self
     }
 
     /// Adds P2's load figures and checks the scenario's P2 claims against them.
     pub fn with_payload(mut self, scenario: &Scenario, payload: crate::payload_watch::PayloadSummary) -> Self {
+        self.recheck(scenario, |c| c.check_payload(&payload));
+        self.payload = Some(payload);
+        self
+    }
+
+    /// Replaces each claim result that `check` measures, and recounts.
+    fn recheck(&mut self, scenario: &Scenario, check: impl Fn(&crate::claims::ClaimConfig) -> Option<ClaimResult>) {
         for (c, result) in scenario.claims.iter().zip(self.claims.iter_mut()) {
-            if let Some(r) = c.check_payload(&payload) {
+            if let Some(r) = check(c) {
                 *result = r;
             }
         }
         self.claims_passed = self.claims.iter().filter(|c| c.pass).count();
         self.claims_failed = self.claims.len() - self.claims_passed;
-        self.payload = Some(payload);
-        self
     }
 
     /// Pretty JSON.

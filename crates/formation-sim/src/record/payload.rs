@@ -55,9 +55,7 @@ pub struct PayloadFrame {
 /// The JSON Schema of `formation.Payload` for `cables` cables.
 pub(crate) fn payload_schema(cables: usize) -> Value {
     let n = cables;
-    let numbers = |d: &str| {
-        serde_json::json!({ "type": "array", "items": { "type": ["number", "null"] }, "minItems": n, "maxItems": n, "description": d })
-    };
+    let numbers = |d: &str| serde_json::json!({ "type": "array", "items": { "type": ["number", "null"] }, "minItems": n, "maxItems": n, "description": d });
     object_with_optional(
         PAYLOAD,
         "P2: the slung load, its cables and the parts of each drone's true disturbance at one time",

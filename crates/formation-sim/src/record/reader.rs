@@ -177,9 +177,9 @@ impl RunLog {
             match topic {
                 META_TOPIC => log.meta = Some(serde_json::from_slice(&message.data).map_err(parse_error)?),
                 METRICS_TOPIC => log.metrics.push(serde_json::from_slice(&message.data).map_err(parse_error)?),
-                PAYLOAD_TOPIC => log.payload.push(
-                    serde_json::from_slice::<PayloadMessage>(&message.data).map_err(parse_error)?.frame(),
-                ),
+                PAYLOAD_TOPIC => log
+                    .payload
+                    .push(serde_json::from_slice::<PayloadMessage>(&message.data).map_err(parse_error)?.frame()),
                 SWARM_STATE_TOPIC => {
                     let s: StateMessage = serde_json::from_slice(&message.data).map_err(parse_error)?;
                     log.times.push(s.time);

@@ -159,7 +159,9 @@ impl Recorder {
         };
         let cables = payload.tensions.len();
         let per_cable = [payload.slack.len(), payload.cable_lengths.len(), payload.cable_forces.len()];
-        if cables != self.meta.agent_count || per_cable.iter().chain([&payload.fault_forces.len()]).any(|l| *l != cables) {
+        if cables != self.meta.agent_count
+            || per_cable.iter().chain([&payload.fault_forces.len()]).any(|l| *l != cables)
+        {
             return Err(invalid(format!("one cable per drone expected ({} drones)", self.meta.agent_count)));
         }
         let channel = match self.channels.payload {

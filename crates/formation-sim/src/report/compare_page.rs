@@ -99,8 +99,12 @@ pub fn slung_load_figures(logs: &[(String, RunLog)], offsets: &[[f64; 3]]) -> Ve
             log.terms.get(name).and_then(|rows| rows.get(k)).and_then(|r| r.get(i)).map_or(f64::NAN, |v| f(*v))
         }
     };
-    let mut attitude =
-        per_controller(logs, "Attitude error |e_Theta|, per controller", "attitude error [rad] (log)", term("attitude_error", norm));
+    let mut attitude = per_controller(
+        logs,
+        "Attitude error |e_Theta|, per controller",
+        "attitude error [rad] (log)",
+        term("attitude_error", norm),
+    );
     attitude.log_y = true;
     out.push(Figure { id: "compare-p2-attitude-error", chart: attitude });
     let mut load = Chart::new("Load error |zeta_l - zeta_l^d|, per controller", "time [s]", "load error [m] (log)");
@@ -112,9 +116,17 @@ pub fn slung_load_figures(logs: &[(String, RunLog)], offsets: &[[f64; 3]]) -> Ve
                 norm([p.load_position[0] - r[0], p.load_position[1] - r[1], p.load_position[2] - r[2]])
             })
         };
-        load.series.push(Series::new(label.clone(), log.payload.iter().map(|p| (p.time, error(p))).collect(), color(c)));
+        load.series.push(Series::new(
+            label.clone(),
+            log.payload.iter().map(|p| (p.time, error(p))).collect(),
+            color(c),
+        ));
         let min = |p: &crate::record::PayloadFrame| p.tensions.iter().copied().fold(f64::INFINITY, f64::min);
-        tension.series.push(Series::new(label.clone(), log.payload.iter().map(|p| (p.time, min(p))).collect(), color(c)));
+        tension.series.push(Series::new(
+            label.clone(),
+            log.payload.iter().map(|p| (p.time, min(p))).collect(),
+            color(c),
+        ));
     }
     tension.references.push(Reference { y: 0.0, label: "0 N: slack below".into() });
     out.push(Figure { id: "compare-p2-load-error", chart: load });

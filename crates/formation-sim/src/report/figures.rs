@@ -33,7 +33,13 @@ fn quantile(values: &mut Vec<f64>, q: f64) -> f64 {
 }
 
 /// Per-frame percentile band (5th to 95th) and median of `value(frame, agent)`.
-pub(super) fn envelope(times: &[f64], n: usize, value: impl Fn(usize, usize) -> f64, name: &str, c: &str) -> (Band, Series) {
+pub(super) fn envelope(
+    times: &[f64],
+    n: usize,
+    value: impl Fn(usize, usize) -> f64,
+    name: &str,
+    c: &str,
+) -> (Band, Series) {
     let mut lower = Vec::with_capacity(times.len());
     let mut upper = Vec::with_capacity(times.len());
     let mut median = Vec::with_capacity(times.len());

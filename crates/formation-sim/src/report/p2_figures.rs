@@ -81,8 +81,7 @@ fn load_paths(
     let load = log.payload.iter().map(|p| project(p.load_position)).collect();
     chart.series.push(Series::new("load", load, "#000").width(2.2));
     if log.payload.iter().any(|p| p.load_reference.is_some()) {
-        let reference =
-            log.payload.iter().map(|p| p.load_reference.map_or((f64::NAN, f64::NAN), project)).collect();
+        let reference = log.payload.iter().map(|p| p.load_reference.map_or((f64::NAN, f64::NAN), project)).collect();
         chart.series.push(Series::new("load reference zeta_l^d", reference, PALETTE[6]).width(1.4).dashed());
     }
     // the cables at a few instants, from each drone to the load, in the drone's colour
@@ -112,18 +111,13 @@ fn load_error(log: &RunLog) -> Option<Figure> {
         return None;
     }
     let mut chart = Chart::new("Load tracking error zeta_l - zeta_l^d", "time [s]", "error [m]");
-    let error = |p: &crate::record::PayloadFrame, k: usize| {
-        p.load_reference.map_or(f64::NAN, |r| p.load_position[k] - r[k])
-    };
+    let error =
+        |p: &crate::record::PayloadFrame, k: usize| p.load_reference.map_or(f64::NAN, |r| p.load_position[k] - r[k]);
     for (k, name) in AXES.iter().enumerate() {
         let points = log.payload.iter().map(|p| (p.time, error(p, k))).collect();
         chart.series.push(Series::new(format!("{name} error"), points, color(k)).width(1.0));
     }
-    let norm = log
-        .payload
-        .iter()
-        .map(|p| (p.time, (0..3).map(|k| error(p, k).powi(2)).sum::<f64>().sqrt()))
-        .collect();
+    let norm = log.payload.iter().map(|p| (p.time, (0..3).map(|k| error(p, k).powi(2)).sum::<f64>().sqrt())).collect();
     chart.series.push(Series::new("|error|", norm, "#000").width(1.8));
     chart.references.push(Reference { y: 0.0, label: "zero".into() });
     Some(Figure { id: "p2-load-error", chart })
@@ -174,7 +168,9 @@ fn edo_axis(log: &RunLog, id: &'static str, axis: usize) -> Option<Figure> {
         }
         chart.note = "solid: the plant's truth (cable, wind, fault); dashed: the observer's estimate".into();
     } else {
-        for (what, f, c) in [("truth", &truth as &dyn Fn(usize, usize) -> f64, PALETTE[0]), ("estimate", &estimate, PALETTE[1])] {
+        for (what, f, c) in
+            [("truth", &truth as &dyn Fn(usize, usize) -> f64, PALETTE[0]), ("estimate", &estimate, PALETTE[1])]
+        {
             let (band, median) = envelope(&log.times, n, f, &format!("{what} d_{name}, {n} drones"), c);
             chart.bands.push(band);
             chart.series.push(median);
