@@ -236,3 +236,23 @@ fn the_p2_compare_page_overlays_every_controller_beside_table_4() {
     }
     assert!(formation_sim::compare_slung_load::to_markdown(&rows).contains(&format!("| {} |", rows[0].label)));
 }
+
+#[test]
+fn a_load_claim_on_a_scenario_without_a_load_is_refused_naming_the_key() {
+    let path = common::scenario_path("p0_collision_free_formation");
+    let text = std::fs::read_to_string(&path).expect("P0");
+    let from = "metric = \"min_pairwise_distance\"";
+    assert!(text.contains(from), "the shipped P0 scenario no longer contains {from}");
+    let changed = text.replacen(from, "metric = \"min_cable_tension\"", 1);
+    match formation_sim::Scenario::from_toml(&changed, "p0.toml") {
+        Err(formation_sim::ScenarioError::Invalid { key, line, message, .. }) => {
+            assert_eq!(key, "claims[0].metric");
+            assert!(changed.lines().nth(line - 1).is_some_and(|l| l.contains("min_cable_tension")), "line {line}");
+            assert!(message.contains("slung load"), "{message}");
+        }
+        other => panic!("expected a refusal naming the key, got {other:?}"),
+    }
+    // an unknown P2 claim metric is refused too
+    let changed = text.replacen(from, "metric = \"cable_slackness\"", 1);
+    assert!(formation_sim::Scenario::from_toml(&changed, "p0.toml").is_err());
+}

@@ -19,6 +19,10 @@ EXPECTED_CHANNELS = {
     "/metrics": "formation.Metrics",
     "/meta": "formation.Meta",
 }
+# written only by runs that carry a slung load (P2): one message per frame
+OPTIONAL_CHANNELS = {
+    "/payload": "formation.Payload",
+}
 ROW_FIELDS = ["positions", "velocities", "attitudes", "commands", "disturbances"]
 FLAG_FIELDS = ["saturated", "non_finite_input", "barrier_breached"]
 
@@ -117,7 +121,9 @@ def test_four_channels_with_schema_names_and_encodings(log):
     channels = log["summary"].channels.values()
     schemas = log["summary"].schemas
     found = {c.topic: (schemas[c.schema_id].name, schemas[c.schema_id].encoding, c.message_encoding) for c in channels}
+    optional = {t: found.pop(t) for t in list(found) if t in OPTIONAL_CHANNELS}
     assert found == {topic: (name, "jsonschema", "json") for topic, name in EXPECTED_CHANNELS.items()}
+    assert optional == {t: (OPTIONAL_CHANNELS[t], "jsonschema", "json") for t in optional}
 
 
 def test_schemas_are_json_schemas_foxglove_can_parse(log):
@@ -138,6 +144,7 @@ def test_summary_statistics_and_message_indexes(log):
         counts[topic] = counts.get(topic, 0) + 1
     assert counts["/meta"] == 1
     assert counts["/scene"] == counts["/swarm/state"] == counts["/metrics"] > 0
+    assert counts.get("/payload", counts["/swarm/state"]) == counts["/swarm/state"]
 
 
 def test_meta_message_and_metadata_record_agree(log):
@@ -162,6 +169,8 @@ def test_log_times_increase(log):
     state_times = [m.log_time for m, _ in by_topic(log, "/swarm/state")]
     assert state_times == [m.log_time for m, _ in by_topic(log, "/scene")]
     assert state_times == [m.log_time for m, _ in by_topic(log, "/metrics")]
+    payload_times = [m.log_time for m, _ in by_topic(log, "/payload")]
+    assert payload_times in ([], state_times)
 
 
 def test_swarm_state_rows_have_shape_n_by_3(log):
@@ -217,3 +226,18 @@ def test_metrics_fields(log):
         assert isinstance(metrics["link_count"], int)
         for key in ("min_distance", "sync_error", "formation_error"):
             assert key not in metrics or (is_number(metrics[key]) and math.isfinite(metrics[key])), key
+
+
+def test_payload_rows_when_there_is_a_load(log):
+    """P2 logs: the load, one tension and slack flag per cable; other logs have no /payload."""
+    n = meta(log)["agent_count"]
+    for message, p in by_topic(log, "/payload"):
+        assert round(p["time"] * 1e9) == message.log_time
+        for key in ("load_position", "load_velocity", "wind", "downwash"):
+            assert len(p[key]) == 3 and all(x is None or is_number(x) for x in p[key]), key
+        assert "load_reference" not in p or len(p["load_reference"]) == 3
+        assert len(p["tensions"]) == len(p["cable_lengths"]) == len(p["slack"]) == n
+        assert p["slack_count"] == sum(p["slack"])
+        assert [t is not None and t < 0 for t in p["tensions"]] == p["slack"]
+        assert_rows(p["cable_forces"], n, "cable_forces")
+        assert_rows(p["fault_forces"], n, "fault_forces")
