@@ -145,9 +145,9 @@ fn only_a_p2_log_has_the_payload_channel_and_it_follows_every_frame() {
     for i in 0..4 {
         let p = &log.payload[k];
         let d = log.disturbances[k][i];
-        for axis in 0..3 {
+        for (axis, truth) in d.iter().enumerate() {
             let parts = p.cable_forces[i][axis] + p.wind[axis] + p.fault_forces[i][axis];
-            assert!((parts - d[axis]).abs() < 0.05, "drone {i} axis {axis}: {parts} vs {}", d[axis]);
+            assert!((parts - truth).abs() < 0.05, "drone {i} axis {axis}: {parts} vs {truth}");
         }
     }
     let payload = summary.payload.as_ref().expect("summary.json has the load");

@@ -7,7 +7,7 @@
 
 use super::figures::{Figure, MAX_LINES, color, envelope, isometric};
 use super::svg_chart::{Band, Chart, PALETTE, Reference, Series};
-use crate::record::RunLog;
+use crate::record::{PayloadFrame, RunLog};
 
 const AXES: [&str; 3] = ["x", "y", "z"];
 const ANGLES: [&str; 3] = ["roll", "pitch", "yaw"];
@@ -111,8 +111,7 @@ fn load_error(log: &RunLog) -> Option<Figure> {
         return None;
     }
     let mut chart = Chart::new("Load tracking error zeta_l - zeta_l^d", "time [s]", "error [m]");
-    let error =
-        |p: &crate::record::PayloadFrame, k: usize| p.load_reference.map_or(f64::NAN, |r| p.load_position[k] - r[k]);
+    let error = |p: &PayloadFrame, k: usize| p.load_reference.map_or(f64::NAN, |r| p.load_position[k] - r[k]);
     for (k, name) in AXES.iter().enumerate() {
         let points = log.payload.iter().map(|p| (p.time, error(p, k))).collect();
         chart.series.push(Series::new(format!("{name} error"), points, color(k)).width(1.0));
@@ -179,6 +178,9 @@ fn edo_axis(log: &RunLog, id: &'static str, axis: usize) -> Option<Figure> {
     Some(Figure { id, chart })
 }
 
+/// One part of a drone's true disturbance, read from a `/payload` frame.
+type Part = fn(&PayloadFrame) -> f64;
+
 /// Drone 0's true disturbance and its parts from `/payload`: cable force, wind, fault.
 fn disturbance_parts(log: &RunLog) -> Option<Figure> {
     if log.payload.is_empty() || log.disturbances.is_empty() {
@@ -188,7 +190,7 @@ fn disturbance_parts(log: &RunLog) -> Option<Figure> {
     let z = 2;
     let total = log.times.iter().zip(&log.disturbances).map(|(&t, d)| (t, d.first().map_or(f64::NAN, |d| d[z])));
     chart.series.push(Series::new("total d_z", total.collect(), "#000").width(1.8));
-    let parts: [(&str, fn(&crate::record::PayloadFrame) -> f64); 3] = [
+    let parts: [(&str, Part); 3] = [
         ("cable force", |p| p.cable_forces.first().map_or(f64::NAN, |f| f[2])),
         ("wind", |p| p.wind[2]),
         ("actuator fault", |p| p.fault_forces.first().map_or(f64::NAN, |f| f[2])),
