@@ -201,21 +201,5 @@ fn the_report_shows_the_p2_figures() {
     common::run(s, Some(dir.join("run.mcap")));
     let log = formation_sim::record::RunLog::read(&dir.join("run.mcap")).expect("reads the log");
     let ids: Vec<&str> = formation_sim::report::p2_figures::p2_figures(&log).iter().map(|f| f.id).collect();
-    assert_eq!(
-        ids,
-        [
-            "p2-load-3d",
-            "p2-load-top",
-            "p2-load-side",
-            "p2-load-error",
-            "p2-cable-tensions",
-            "p2-edo-x",
-            "p2-edo-y",
-            "p2-edo-z",
-            "p2-disturbance-parts",
-            "p2-position-envelope",
-            "p2-attitude-envelope",
-            "p2-inputs"
-        ]
-    );
+    assert_eq!(ids, common::P2_FIGURES);
 }

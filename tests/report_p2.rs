@@ -6,26 +6,11 @@
 mod common;
 
 use common::xml::{svgs, well_formed};
-use common::{load, run, temp_dir};
+use common::{P2_FIGURES, load, run, temp_dir};
 use formation_sim::record::{PAYLOAD_TOPIC, RunLog};
 use formation_sim::{RunOptions, Simulation};
 
 const NAME: &str = "p2_slung_load_transport";
-
-const P2_FIGURES: [&str; 12] = [
-    "p2-load-3d",
-    "p2-load-top",
-    "p2-load-side",
-    "p2-load-error",
-    "p2-cable-tensions",
-    "p2-edo-x",
-    "p2-edo-y",
-    "p2-edo-z",
-    "p2-disturbance-parts",
-    "p2-position-envelope",
-    "p2-attitude-envelope",
-    "p2-inputs",
-];
 
 /// Every figure in `ids`, every SVG well-formed, no NaN or infinity, no script.
 fn assert_clean(html: &str, ids: &[&str]) {

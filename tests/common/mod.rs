@@ -26,6 +26,22 @@ pub fn run(scenario: Scenario, log: Option<PathBuf>) -> Summary {
     sim.finish().unwrap_or_else(|e| panic!("{e}"))
 }
 
+/// P2's own report figures, in the order of the page.
+pub const P2_FIGURES: [&str; 12] = [
+    "p2-load-3d",
+    "p2-load-top",
+    "p2-load-side",
+    "p2-load-error",
+    "p2-cable-tensions",
+    "p2-edo-x",
+    "p2-edo-y",
+    "p2-edo-z",
+    "p2-disturbance-parts",
+    "p2-position-envelope",
+    "p2-attitude-envelope",
+    "p2-inputs",
+];
+
 /// A fresh temporary folder for one test.
 pub fn temp_dir(tag: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("formation-test-{tag}-{}", std::process::id()));

@@ -181,14 +181,26 @@ impl QuadrotorSlungLoad {
 
     /// Tension and length of every cable at `(t, x)` for the inputs `inputs`.
     pub fn cables<E: Environment>(&self, t: f64, x: &[f64], inputs: &[Actuation<f64>], env: &E) -> Vec<CableReading> {
+        self.cables_and_forces(t, x, inputs, env).0
+    }
+
+    /// [`Self::cables`] and the cable force on every drone [N], from one constraint solve.
+    pub fn cables_and_forces<E: Environment>(
+        &self,
+        t: f64,
+        x: &[f64],
+        inputs: &[Actuation<f64>],
+        env: &E,
+    ) -> (Vec<CableReading>, Vec<Vec3<f64>>) {
         let s = self.solve(t, x, inputs, env);
         let l = self.n() * D;
-        (0..self.n())
+        let readings = (0..self.n())
             .map(|i| CableReading {
                 tension: s.tension[i],
                 length: (Vec3::new(x[i * D], x[i * D + 1], x[i * D + 2]) - Vec3::new(x[l], x[l + 1], x[l + 2])).norm(),
             })
-            .collect()
+            .collect();
+        (readings, s.cable[..self.n()].to_vec())
     }
 
     /// The load's position and velocity in `x`.

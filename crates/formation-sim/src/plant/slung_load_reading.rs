@@ -36,7 +36,7 @@ impl QuadrotorSlungLoad {
     /// The reading at `(t, x)` with the drones' `inputs` held.
     pub fn reading<E: Environment>(&self, t: f64, x: &[f64], inputs: &[Actuation<f64>], env: &E) -> SlungLoadReading {
         let n = self.drones.len().min(inputs.len());
-        let cables = self.cables(t, x, inputs, env);
+        let (cables, cable_forces) = self.cables_and_forces(t, x, inputs, env);
         let (load_position, load_velocity) = self.load_state(x);
         let c = &self.config;
         let fault_forces = (0..n)
@@ -54,7 +54,7 @@ impl QuadrotorSlungLoad {
             load_velocity,
             tensions: cables.iter().map(|c| c.tension).collect(),
             cable_lengths: cables.iter().map(|c| c.length).collect(),
-            cable_forces: (0..n).map(|i| self.cable_force(t, x, inputs, env, i)).collect(),
+            cable_forces,
             wind: self.wind(t),
             fault_forces,
             downwash: self.downwash(x),

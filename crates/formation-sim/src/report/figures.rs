@@ -57,7 +57,7 @@ pub(super) fn envelope(
 }
 
 /// The isometric projection of the 3D views: `((x - y) cos 30°, z + (x + y) sin 30°)`.
-pub(super) fn isometric(p: [f64; 3]) -> (f64, f64) {
+fn isometric(p: [f64; 3]) -> (f64, f64) {
     let c = 30f64.to_radians();
     ((p[0] - p[1]) * c.cos(), p[2] + (p[0] + p[1]) * c.sin())
 }
@@ -67,20 +67,40 @@ fn drawn(n: usize, max: usize) -> Vec<usize> {
     if n <= max { (0..n).collect() } else { (0..max).map(|k| k * n / max).collect() }
 }
 
-fn trajectories(
-    log: &RunLog,
-    id: &'static str,
-    title: &str,
-    axes: (&str, &str),
-    equal_aspect: bool,
-    project: fn([f64; 3]) -> (f64, f64),
-) -> Figure {
+/// A view of 3D positions on a chart: its name in titles, axis labels, aspect, projection.
+#[derive(Clone, Copy)]
+pub(super) struct View {
+    /// `top view`, as in "Trajectories, top view"
+    pub(super) name: &'static str,
+    /// x and y axis labels with units
+    pub(super) axes: (&'static str, &'static str),
+    /// one metre is as long on both axes
+    pub(super) equal_aspect: bool,
+    /// world point to chart point
+    pub(super) project: fn([f64; 3]) -> (f64, f64),
+}
+
+/// The view from above.
+pub(super) const TOP: View =
+    View { name: "top view", axes: ("x [m]", "y [m]"), equal_aspect: true, project: |p| (p[0], p[1]) };
+/// The view from the side (along y).
+pub(super) const SIDE: View =
+    View { name: "side view", axes: ("x [m]", "z [m]"), equal_aspect: false, project: |p| (p[0], p[2]) };
+/// The isometric 3D view.
+pub(super) const ISOMETRIC: View = View {
+    name: "3D (isometric projection)",
+    axes: ("(x - y) cos 30° [m]", "z + (x + y) sin 30° [m]"),
+    equal_aspect: true,
+    project: isometric,
+};
+
+fn trajectories(log: &RunLog, id: &'static str, view: View) -> Figure {
     let n = log.agent_count();
-    let mut chart = Chart::new(title, axes.0, axes.1);
-    chart.equal_aspect = equal_aspect;
+    let mut chart = Chart::new(format!("Trajectories, {}", view.name), view.axes.0, view.axes.1);
+    chart.equal_aspect = view.equal_aspect;
     let agents = drawn(n, MAX_TRAJECTORIES);
     for &i in &agents {
-        let points = log.positions.iter().map(|row| project(row[i])).collect();
+        let points = log.positions.iter().map(|row| (view.project)(row[i])).collect();
         let name = if agents.len() <= MAX_LINES { format!("drone {i}") } else { String::new() };
         chart.series.push(Series::new(name, points, color(i)).width(1.2));
     }
@@ -93,16 +113,9 @@ fn trajectories(
 /// Every figure of a run.
 pub fn run_figures(log: &RunLog) -> Vec<Figure> {
     let mut out = vec![
-        trajectories(log, "trajectories-top", "Trajectories, top view", ("x [m]", "y [m]"), true, |p| (p[0], p[1])),
-        trajectories(log, "trajectories-side", "Trajectories, side view", ("x [m]", "z [m]"), false, |p| (p[0], p[2])),
-        trajectories(
-            log,
-            "trajectories-3d",
-            "Trajectories, 3D (isometric projection)",
-            ("(x - y) cos 30° [m]", "z + (x + y) sin 30° [m]"),
-            true,
-            isometric,
-        ),
+        trajectories(log, "trajectories-top", TOP),
+        trajectories(log, "trajectories-side", SIDE),
+        trajectories(log, "trajectories-3d", ISOMETRIC),
         distances(log),
         velocity_errors(log),
         sync_error(log),

@@ -5,7 +5,7 @@
 //! parts of that truth (cable, wind, fault), each drone's errors inside their envelopes
 //! (position, attitude) and its inputs `U1..U3`.
 
-use super::figures::{Figure, MAX_LINES, color, envelope, isometric};
+use super::figures::{Figure, ISOMETRIC, MAX_LINES, SIDE, TOP, View, color, envelope};
 use super::svg_chart::{Band, Chart, PALETTE, Reference, Series};
 use crate::record::{PayloadFrame, RunLog};
 
@@ -58,20 +58,14 @@ fn inputs(log: &RunLog) -> Option<Figure> {
 }
 
 /// The load's path (thick), its reference (dashed), the drones' paths (thin) and the cables
-/// at [`CABLE_SNAPSHOTS`] instants, projected by `project`.
-fn load_paths(
-    log: &RunLog,
-    id: &'static str,
-    title: &str,
-    axes: (&str, &str),
-    equal_aspect: bool,
-    project: fn([f64; 3]) -> (f64, f64),
-) -> Option<Figure> {
+/// at [`CABLE_SNAPSHOTS`] instants, in `view`.
+fn load_paths(log: &RunLog, id: &'static str, view: View) -> Option<Figure> {
+    let project = view.project;
     if log.payload.is_empty() {
         return None;
     }
-    let mut chart = Chart::new(title, axes.0, axes.1);
-    chart.equal_aspect = equal_aspect;
+    let mut chart = Chart::new(format!("Load and drones, {}", view.name), view.axes.0, view.axes.1);
+    chart.equal_aspect = view.equal_aspect;
     let n = log.agent_count();
     let drawn = n.min(MAX_LINES);
     for i in 0..drawn {
@@ -208,16 +202,10 @@ fn disturbance_parts(log: &RunLog) -> Option<Figure> {
 /// P2's figures of a run (none of a figure whose data the log does not carry).
 pub fn p2_figures(log: &RunLog) -> Vec<Figure> {
     [
-        load_paths(
-            log,
-            "p2-load-3d",
-            "Load and drones, 3D (isometric projection)",
-            ("(x - y) cos 30° [m]", "z + (x + y) sin 30° [m]"),
-            true,
-            isometric,
-        ),
-        load_paths(log, "p2-load-top", "Load and drones, top view", ("x [m]", "y [m]"), true, |p| (p[0], p[1])),
-        load_paths(log, "p2-load-side", "Load and drones, side view", ("x [m]", "z [m]"), true, |p| (p[0], p[2])),
+        load_paths(log, "p2-load-3d", ISOMETRIC),
+        load_paths(log, "p2-load-top", TOP),
+        // the cables' angle reads true with one metre as long on both axes
+        load_paths(log, "p2-load-side", View { equal_aspect: true, ..SIDE }),
         load_error(log),
         cable_tensions(log),
         edo_axis(log, "p2-edo-x", 0),
