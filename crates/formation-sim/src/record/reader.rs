@@ -1,4 +1,4 @@
-//! Reading a recorded run back: the `/meta`, `/swarm/state` and `/metrics` channels of an
+//! Reading a recorded run back: the `/meta`, `/swarm/state`, `/metrics` (and P2's `/payload`) channels of an
 //! MCAP file into arrays (time-major), for reports and for Python.
 
 use std::collections::BTreeMap;
