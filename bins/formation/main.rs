@@ -321,6 +321,15 @@ fn print_report(s: &Summary, out: &Path, log: Option<&Path>, wall: Duration) {
         );
     }
     println!("  sync error mu: {:.4e} -> {:.4e} m^2/s^2", s.metrics.sync_error_initial, s.metrics.sync_error_final);
+    if let Some(p) = &s.payload {
+        println!(
+            "  load: smallest cable tension {:.3} N, {} steps with a slack cable ({} slack stretches), load error max {:.3} m",
+            p.min_cable_tension,
+            p.slack_samples,
+            p.slack_events.len(),
+            p.max_load_error
+        );
+    }
     if !s.claims.is_empty() {
         println!("  claims:");
         for c in &s.claims {
