@@ -166,11 +166,15 @@ fn slack_cables_of_the_diverging_smc_baseline_reach_the_summary_and_the_log() {
     let summary = sim.finish().expect("summary");
     let p = summary.payload.as_ref().expect("payload");
     eprintln!(
-        "smc: stopped {stopped:?}; min tension {:.3} N, {} slack steps, events {:?}",
-        p.min_cable_tension, p.slack_samples, p.slack_events
+        "smc: stopped {stopped:?}; min tension {:.3} N, {} slack steps, {} slack stretches, the first {:?}",
+        p.min_cable_tension,
+        p.slack_samples,
+        p.slack_event_count,
+        p.slack_events.first()
     );
     assert!(p.min_cable_tension < 0.0 && p.slack_samples > 0);
-    assert!(!p.slack_events.is_empty());
+    assert!(!p.slack_events.is_empty() && p.slack_event_count >= p.slack_events.len());
+    assert!(p.slack_events.len() <= formation_sim::payload_watch::MAX_SLACK_EVENTS);
     for e in &p.slack_events {
         assert!(e.start <= e.end && e.min_tension < 0.0 && e.cable < 4);
         assert!(e.min_tension >= p.min_cable_tension);

@@ -324,10 +324,7 @@ fn print_report(s: &Summary, out: &Path, log: Option<&Path>, wall: Duration) {
     if let Some(p) = &s.payload {
         println!(
             "  load: smallest cable tension {:.3} N, {} steps with a slack cable ({} slack stretches), load error max {:.3} m",
-            p.min_cable_tension,
-            p.slack_samples,
-            p.slack_events.len(),
-            p.max_load_error
+            p.min_cable_tension, p.slack_samples, p.slack_event_count, p.max_load_error
         );
     }
     if !s.claims.is_empty() {

@@ -172,6 +172,9 @@ class Log:
     metrics: Dict[str, np.ndarray]
     #: the ``/meta`` message (scenario, seed, agents, controller, plant ...), if any
     meta: Optional[Dict[str, Any]]
+    #: P2's ``/payload`` (runs carrying a slung load, else None): ``time`` (P,),
+    #: ``load_position`` and ``load_reference`` (P, 3), ``tensions`` [N] and ``slack`` (P, cables)
+    payload: Optional[Dict[str, np.ndarray]] = None
 
 
 def read_log(path: Union[str, os.PathLike]) -> Log:

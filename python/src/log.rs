@@ -30,6 +30,12 @@ struct Log {
     metric_times: Vec<f64>,
     metrics: [Vec<f64>; 3],
     meta: Option<String>,
+    /// P2's `/payload`: times, then per message the load (3), its reference (3), tensions and slack flags (cables)
+    payload_times: Vec<f64>,
+    cables: usize,
+    load: [Vec<f64>; 2],
+    tensions: Vec<f64>,
+    slack: Vec<bool>,
 }
 
 fn number(v: &Value) -> f64 {
@@ -61,7 +67,7 @@ fn read(path: &PathBuf) -> Result<Log, String> {
     for message in stream {
         let message = message.map_err(|e| format!("{where_}: corrupt MCAP: {e}"))?;
         let topic = message.channel.topic.as_str();
-        if !matches!(topic, "/swarm/state" | "/metrics" | "/meta") {
+        if !matches!(topic, "/swarm/state" | "/metrics" | "/meta" | "/payload") {
             continue;
         }
         let value: Value = serde_json::from_slice(&message.data)
@@ -69,6 +75,31 @@ fn read(path: &PathBuf) -> Result<Log, String> {
         let bad = |what: &str| format!("{where_}: {topic} at {} ns: {what}", message.log_time);
         match topic {
             "/meta" => log.meta = Some(value.to_string()),
+            "/payload" => {
+                let tensions = value.get("tensions").and_then(Value::as_array).map_or(&[][..], Vec::as_slice);
+                let slack = value.get("slack").and_then(Value::as_array).map_or(&[][..], Vec::as_slice);
+                if log.payload_times.is_empty() {
+                    log.cables = tensions.len();
+                }
+                if tensions.len() != log.cables || slack.len() != log.cables {
+                    return Err(bad(&format!("`tensions` and `slack` are not {} cables", log.cables)));
+                }
+                log.payload_times.push(value.get("time").map_or(f64::NAN, number));
+                for (k, name) in ["load_position", "load_reference"].iter().enumerate() {
+                    match value.get(*name) {
+                        // a controller without a load reference: NaN rows
+                        None if k == 1 => log.load[k].extend([f64::NAN; 3]),
+                        v => {
+                            let row = v.map(|r| Value::Array(vec![r.clone()]));
+                            if !push_rows(&mut log.load[k], row.as_ref(), 1) {
+                                return Err(bad(&format!("`{name}` is not [x, y, z]")));
+                            }
+                        }
+                    }
+                }
+                log.tensions.extend(tensions.iter().map(number));
+                log.slack.extend(slack.iter().map(|s| s.as_bool().unwrap_or(false)));
+            }
             "/metrics" => {
                 log.metric_times.push(value.get("time").map_or(f64::NAN, number));
                 for (k, name) in METRICS.iter().enumerate() {
@@ -148,5 +179,18 @@ pub fn read_log<'py>(py: Python<'py>, path: PathBuf) -> PyResult<Bound<'py, PyDi
         None => py.None().into_bound(py),
     };
     d.set_item("meta", meta)?;
+    if log.payload_times.is_empty() {
+        d.set_item("payload", py.None())?;
+    } else {
+        let (p, c) = (log.payload_times.len(), log.cables);
+        let payload = PyDict::new(py);
+        payload.set_item("time", PyArray1::from_vec(py, log.payload_times))?;
+        for (name, v) in ["load_position", "load_reference"].iter().zip(log.load) {
+            payload.set_item(*name, PyArray1::from_vec(py, v).reshape([p, 3])?)?;
+        }
+        payload.set_item("tensions", PyArray1::from_vec(py, log.tensions).reshape([p, c])?)?;
+        payload.set_item("slack", PyArray1::from_vec(py, log.slack).reshape([p, c])?)?;
+        d.set_item("payload", payload)?;
+    }
     Ok(d)
 }

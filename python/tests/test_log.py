@@ -41,3 +41,24 @@ def test_unreadable_logs_raise_log_errors(tmp_path):
     junk.write_bytes(b"\x89MCAP0\r\n garbage")
     with pytest.raises(formation.LogError):
         formation.read_log(junk)
+
+
+def test_a_p2_log_carries_the_load_and_its_cables(tmp_path):
+    p2 = formation.Scenario.shipped("p2_slung_load_transport").replace(duration=12.0)
+    path = tmp_path / "p2.mcap"
+    formation.run(p2, log=path)
+    log = formation.read_log(path)
+    p = log.payload
+    assert p is not None
+    assert p["load_position"].shape == p["load_reference"].shape == (len(log.times), 3)
+    assert p["tensions"].shape == p["slack"].shape == (len(log.times), 4) and p["slack"].dtype == bool
+    np.testing.assert_allclose(p["time"], log.times)
+    # taut cables around the 0.6 kg load, the load near its reference
+    assert np.all(p["tensions"] > 0) and not p["slack"].any()
+    assert np.linalg.norm(p["load_position"] - p["load_reference"], axis=1).max() < 0.5
+
+
+def test_a_log_without_a_load_has_no_payload(tmp_path, p0_short):
+    path = tmp_path / "p0.mcap"
+    formation.run(p0_short, log=path)
+    assert formation.read_log(path).payload is None

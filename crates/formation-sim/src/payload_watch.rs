@@ -14,6 +14,9 @@ use crate::plant::{AnyPlant, Environment};
 use crate::record::PayloadFrame;
 use crate::scenario::{ControllerConfig, Scenario};
 
+/// `summary.json` lists at most this many slack stretches (the first ones); it counts all.
+pub const MAX_SLACK_EVENTS: usize = 100;
+
 /// One stretch of time during which a cable's tension was negative.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct SlackEvent {
@@ -36,7 +39,9 @@ pub struct PayloadSummary {
     pub min_cable_tension: f64,
     /// steps with at least one slack cable
     pub slack_samples: usize,
-    /// every slack stretch, per cable, in order of start
+    /// slack stretches of any cable over the run
+    pub slack_event_count: usize,
+    /// the first [`MAX_SLACK_EVENTS`] slack stretches, in order of start
     pub slack_events: Vec<SlackEvent>,
     /// largest `| |zeta_i - zeta_l| - L |` [m]
     pub max_cable_drift: f64,
@@ -68,6 +73,7 @@ pub struct PayloadWatch {
     slack_samples: usize,
     open: Vec<Option<SlackEvent>>,
     events: Vec<SlackEvent>,
+    closed_events: usize,
     drift: f64,
     min_load_distance: f64,
     load_error_max: f64,
@@ -107,6 +113,7 @@ impl PayloadWatch {
             slack_samples: 0,
             open: vec![None; n],
             events: Vec::new(),
+            closed_events: 0,
             drift: 0.0,
             min_load_distance: f64::INFINITY,
             load_error_max: 0.0,
@@ -161,7 +168,10 @@ impl PayloadWatch {
                 (Some(_), false) => {
                     if let Some(mut e) = open.take() {
                         e.end = t;
-                        self.events.push(e);
+                        self.closed_events += 1;
+                        if self.events.len() < MAX_SLACK_EVENTS {
+                            self.events.push(e);
+                        }
                     }
                 }
                 (None, false) => {}
@@ -234,6 +244,8 @@ impl PayloadWatch {
         let mut events = self.events.clone();
         events.extend(self.open.iter().flatten().copied());
         events.sort_by(|a, b| a.start.total_cmp(&b.start).then(a.cable.cmp(&b.cable)));
+        events.truncate(MAX_SLACK_EVENTS);
+        let still_open = self.open.iter().flatten().count();
         let steps = self.samples.max(1) as f64;
         let with_reference = |x: f64| if self.reference.is_some() && self.samples > 0 { x } else { f64::NAN };
         let with_envelopes = |x: f64| if self.envelope_samples > 0 { x } else { f64::NAN };
@@ -241,6 +253,7 @@ impl PayloadWatch {
             samples: self.samples,
             min_cable_tension: self.min_tension,
             slack_samples: self.slack_samples,
+            slack_event_count: self.closed_events + still_open,
             slack_events: events,
             max_cable_drift: self.drift,
             min_load_distance: self.min_load_distance,
@@ -290,6 +303,7 @@ mod tests {
         }
         let s = w.summary();
         assert_eq!(s.slack_samples, 3);
+        assert_eq!(s.slack_event_count, 2);
         assert_eq!(s.min_cable_tension, -0.3);
         assert_eq!(
             s.slack_events,
