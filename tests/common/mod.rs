@@ -2,6 +2,8 @@
 
 #![allow(dead_code)]
 
+pub mod xml;
+
 use std::path::{Path, PathBuf};
 
 use formation_sim::{RunOptions, Scenario, Simulation, Summary};
@@ -23,6 +25,22 @@ pub fn run(scenario: Scenario, log: Option<PathBuf>) -> Summary {
     sim.run(&mut |_, _| {}).unwrap_or_else(|e| panic!("{e}"));
     sim.finish().unwrap_or_else(|e| panic!("{e}"))
 }
+
+/// P2's own report figures, in the order of the page.
+pub const P2_FIGURES: [&str; 12] = [
+    "p2-load-3d",
+    "p2-load-top",
+    "p2-load-side",
+    "p2-load-error",
+    "p2-cable-tensions",
+    "p2-edo-x",
+    "p2-edo-y",
+    "p2-edo-z",
+    "p2-disturbance-parts",
+    "p2-position-envelope",
+    "p2-attitude-envelope",
+    "p2-inputs",
+];
 
 /// A fresh temporary folder for one test.
 pub fn temp_dir(tag: &str) -> PathBuf {

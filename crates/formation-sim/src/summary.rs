@@ -48,6 +48,9 @@ pub struct Summary {
     /// what the safety filters did (runs with `[safety] filter = "cbf"`)
     #[serde(skip_serializing_if = "Option::is_none")]
     pub safety: Option<crate::safety::SafetySummary>,
+    /// P2: the load, its cables (tensions, slack events) and the envelopes
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub payload: Option<crate::payload_watch::PayloadSummary>,
 }
 
 impl Summary {
@@ -80,21 +83,34 @@ impl Summary {
             integration,
             fencing: None,
             safety: None,
+            payload: None,
         }
     }
 
     /// Adds P3's figures and checks the scenario's P3 claims against them.
     pub fn with_fencing(mut self, scenario: &Scenario, fencing: &crate::metrics::FencingMetrics) -> Self {
         let f = fencing.summary();
+        self.recheck(scenario, |c| c.check_fencing(&f));
+        self.fencing = Some(f);
+        self
+    }
+
+    /// Adds P2's load figures and checks the scenario's P2 claims against them.
+    pub fn with_payload(mut self, scenario: &Scenario, payload: crate::payload_watch::PayloadSummary) -> Self {
+        self.recheck(scenario, |c| c.check_payload(&payload));
+        self.payload = Some(payload);
+        self
+    }
+
+    /// Replaces each claim result that `check` measures, and recounts.
+    fn recheck(&mut self, scenario: &Scenario, check: impl Fn(&crate::claims::ClaimConfig) -> Option<ClaimResult>) {
         for (c, result) in scenario.claims.iter().zip(self.claims.iter_mut()) {
-            if let Some(r) = c.check_fencing(&f) {
+            if let Some(r) = check(c) {
                 *result = r;
             }
         }
         self.claims_passed = self.claims.iter().filter(|c| c.pass).count();
         self.claims_failed = self.claims.len() - self.claims_passed;
-        self.fencing = Some(f);
-        self
     }
 
     /// Pretty JSON.
