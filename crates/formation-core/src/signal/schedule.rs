@@ -61,11 +61,11 @@ impl<T: Real> Schedule<T> {
             return (v_first, T::zero());
         }
         for w in f.windows(2) {
-            if let &[[t0, v0], [t1, v1]] = w {
-                if t < t1 {
-                    let slope = (v1 - v0) / (t1 - t0);
-                    return (v0 + slope * (t - t0), slope);
-                }
+            if let &[[t0, v0], [t1, v1]] = w
+                && t < t1
+            {
+                let slope = (v1 - v0) / (t1 - t0);
+                return (v0 + slope * (t - t0), slope);
             }
         }
         (v_last, T::zero())
