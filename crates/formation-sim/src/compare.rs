@@ -121,8 +121,10 @@ pub struct CompareRow {
     pub controller: String,
     /// time after which the formation error stays below the band [s] (NaN: never)
     pub convergence_time: f64,
-    /// mean over agents and ticks of the realised acceleration `|a|` [m/s^2]
+    /// mean over agents and ticks of the controller's effort (`Controller::effort`), in `effort_unit`
     pub control_effort: f64,
+    /// unit of `control_effort` (P0: force [N]; the kinematic and quadrotor laws: acceleration [m/s^2])
+    pub effort_unit: &'static str,
     /// `max_{t >= bound_after}` of the formation error [m]
     pub error_bound: f64,
     /// formation error at the end [m]
@@ -209,6 +211,7 @@ fn run_row(
     log: Option<std::path::PathBuf>,
 ) -> Result<CompareRow, SimError> {
     let controller = s.controller.name().to_string();
+    let effort_unit = s.controller.effort_unit();
     let mut sim = Simulation::new(s, source, RunOptions { log })?;
     let started = Instant::now();
     sim.run(&mut |_, _| {})?;
@@ -226,6 +229,7 @@ fn run_row(
         controller,
         convergence_time: f.map_or(nan, |f| f.settling_time(c.band, |p| p.max_position_error)),
         control_effort: effort,
+        effort_unit,
         error_bound: f.map_or(nan, |f| f.max_after(c.bound_after, |p| p.max_position_error)),
         final_error: f.map_or(nan, |f| f.summary().position_error_final),
         chattering: f.map_or([nan; 3], |f| f.command_variation_rate()),
@@ -241,7 +245,7 @@ const HEADER: [&str; 10] = [
     "controller",
     "kind",
     "convergence time [s]",
-    "mean effort norm(a) [m/s^2]",
+    "mean effort",
     "error bound [m]",
     "final error [m]",
     "TV(V^c) [m/s/s]",
@@ -261,7 +265,7 @@ impl Comparison {
                     r.label.clone(),
                     r.controller.clone(),
                     t(r.convergence_time),
-                    format!("{:.3}", r.control_effort),
+                    format!("{:.3} {}", r.control_effort, r.effort_unit),
                     format!("{:.2}", r.error_bound),
                     format!("{:.2}", r.final_error),
                     format!("{:.4}", r.chattering[0]),
@@ -282,7 +286,7 @@ impl Comparison {
     pub fn legend(&self) -> String {
         format!(
             "convergence time: the time after which max_i |p_i - p_L - delta_i| stays below {} m (\"never\": still above at the end); \
-             effort: mean |realised acceleration|; error bound: max formation error for t >= {} s; \
+             effort: the mean of each controller's own measure, with its unit (P0: manoeuvring force beyond trim; kinematic laws: realised acceleration; quadrotor laws: acceleration asked beyond hover); error bound: max formation error for t >= {} s; \
              TV: total variation of each command per second (chattering); tick wall time: per controller tick, this machine",
             self.band, self.bound_after
         )
@@ -291,15 +295,16 @@ impl Comparison {
     /// CSV with a header line.
     pub fn to_csv(&self) -> String {
         let mut out = String::from(
-            "controller,kind,convergence_time_s,control_effort_mps2,error_bound_m,final_error_m,tv_speed,tv_heading,tv_path,tick_wall_time_us\n",
+            "controller,kind,convergence_time_s,control_effort,control_effort_unit,error_bound_m,final_error_m,tv_speed,tv_heading,tv_path,tick_wall_time_us\n",
         );
         for r in &self.rows {
             out.push_str(&format!(
-                "{},{},{},{},{},{},{},{},{},{}\n",
+                "{},{},{},{},{},{},{},{},{},{},{}\n",
                 r.label,
                 r.controller,
                 r.convergence_time,
                 r.control_effort,
+                r.effort_unit,
                 r.error_bound,
                 r.final_error,
                 r.chattering[0],

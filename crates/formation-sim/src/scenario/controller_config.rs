@@ -146,6 +146,16 @@ impl ControllerConfig {
         }
     }
 
+    /// The unit of the controller's `Controller::effort`: P0's manoeuvring force, the
+    /// acceleration the others ask for, P2's actuation vector (thrust and torques).
+    pub fn effort_unit(&self) -> &'static str {
+        match self {
+            ControllerConfig::CollisionFreeFormation(_) => "N",
+            ControllerConfig::SlungLoadTransport(_) => "|(U1..U4)| (N, N m)",
+            _ => "m/s^2",
+        }
+    }
+
     /// The key of this controller's table under `[controller]`.
     pub fn key(&self) -> String {
         format!("controller.{}", self.name())
