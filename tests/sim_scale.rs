@@ -1,6 +1,7 @@
 //! Large swarms: the cell grid and the parallel step give the run of the plain
 //! sequential all-pairs loops, bit for bit, whatever the number of threads.
 
+use formation_sim::metrics::closest_pair;
 use formation_sim::scenario::grid_swarm::GridSwarm;
 use formation_sim::{RunOptions, Simulation};
 
@@ -45,4 +46,25 @@ fn a_grid_swarm_senses_its_eight_lattice_neighbours() {
     let seen = sim.observation(55).expect("drone 55 exists");
     assert_eq!(seen.sensed.len(), 8);
     assert_eq!(seen.received.len(), 4);
+}
+
+#[test]
+fn the_closest_pair_of_every_step_is_the_all_pairs_one() {
+    // 300 drones: the parallel step, whose metrics take the closest pair from the sensing
+    let scenario = GridSwarm { duration: 1.0, ..GridSwarm::of(300) }.scenario().unwrap_or_else(|e| panic!("{e}"));
+    let mut sim = Simulation::new(scenario, "grid", RunOptions::default()).unwrap_or_else(|e| panic!("{e}"));
+    let mut closest_ever = f64::INFINITY;
+    for step in 0..60 {
+        let positions: Vec<_> = (0..300).map(|i| sim.own_state(i).position).collect();
+        let expected = closest_pair(&positions, None).expect("300 drones have a closest pair");
+        sim.step().unwrap_or_else(|e| panic!("{e}"));
+        let point = sim.metrics().series().last().copied().expect("a sample per step");
+        assert_eq!(point.min_distance, expected.distance, "step {step}");
+        closest_ever = closest_ever.min(expected.distance);
+    }
+    let summary = sim.finish().unwrap_or_else(|e| panic!("{e}"));
+    let min = summary.metrics.min_pairwise_distance.expect("a closest approach");
+    assert_eq!(min.distance, closest_ever);
+    // the drones converge: the closest pair moved off the initial 15 m grid
+    assert!(closest_ever < 15.0, "closest approach {closest_ever} m");
 }

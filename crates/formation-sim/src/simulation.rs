@@ -20,6 +20,7 @@ use crate::world::Disturbances;
 use crate::{ConfigError, SimError};
 
 mod agent_ticks;
+mod swarm_phases;
 
 /// Where and how to run, beyond the scenario itself.
 #[derive(Clone, Debug, Default)]
@@ -71,6 +72,10 @@ pub struct Simulation {
     use_index: bool,
     /// scratch of the grid queries
     near: Vec<u32>,
+    /// per drone, its nearest sensed drone of larger index (parallel step)
+    nearest: Vec<(f64, u32)>,
+    /// the step whose ticks filled `nearest`
+    nearest_step: Option<u64>,
 }
 
 /// What drone `i` observes at the current time, owned (see [`Simulation::observation`]).
@@ -156,6 +161,8 @@ impl Simulation {
             grid: CellGrid::new(),
             use_index: n >= agent_ticks::SPATIAL_INDEX_MIN_AGENTS,
             near: Vec::new(),
+            nearest: vec![swarm_phases::NO_NEAREST; n],
+            nearest_step: None,
         })
     }
 
@@ -318,7 +325,14 @@ impl Simulation {
         }
         self.broadcast_step = Some(self.step);
         let n = self.controllers.len();
-        for i in 0..n {
+        // large swarms read every drone in parallel and leave no drone to the loop
+        let sequential = if n >= agent_ticks::PARALLEL_MIN_AGENTS {
+            self.read_states_parallel(t);
+            0
+        } else {
+            n
+        };
+        for i in 0..sequential {
             self.own[i] = self.plant.own_state(&self.x, i);
             self.positions[i] = self.own[i].position;
             self.velocities[i] = self.own[i].velocity;
@@ -397,8 +411,16 @@ impl Simulation {
     }
 
     fn sample_metrics(&mut self, t: f64) {
-        self.samples.clear();
-        for i in 0..self.controllers.len() {
+        let n = self.controllers.len();
+        // large swarms sample every drone in parallel and leave no drone to the loop
+        let sequential = if n >= agent_ticks::PARALLEL_MIN_AGENTS {
+            self.sample_agents_parallel(t);
+            0
+        } else {
+            self.samples.clear();
+            n
+        };
+        for i in 0..sequential {
             self.truths[i] = self.plant.unknown_force(t, &self.x, i, &self.inputs[i], &self.world);
             let tick = &self.ticks[i];
             self.samples.push(AgentSample {
@@ -412,7 +434,11 @@ impl Simulation {
                 disturbance: self.truths[i].norm(),
             });
         }
-        self.last_closest = self.metrics.sample(t, &self.samples, &self.positions, &self.velocities);
+        let sensed = if self.nearest_step == Some(self.step) { self.closest_sensed_pair() } else { None };
+        self.last_closest = match sensed {
+            Some(c) => self.metrics.sample_with_closest(t, &self.samples, &self.velocities, Some(c)),
+            None => self.metrics.sample(t, &self.samples, &self.positions, &self.velocities),
+        };
         if let Some(f) = self.fencing.as_mut() {
             f.sample(t, &self.positions, &self.velocities, &self.ticks, &self.inputs);
         }

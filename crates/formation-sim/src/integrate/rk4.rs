@@ -1,6 +1,7 @@
 //! Fixed-step classic Runge-Kutta 4.
 
 use formation_core::Actuation;
+use rayon::prelude::*;
 
 use super::IntegrationStats;
 use crate::plant::{Environment, Plant};
@@ -47,9 +48,7 @@ impl Rk4 {
             plant.derivative(ts + 0.5 * h, &self.tmp, inputs, env, k3);
             axpy(&mut self.tmp, x, h, k3);
             plant.derivative(ts + h, &self.tmp, inputs, env, k4);
-            for i in 0..x.len() {
-                x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-            }
+            combine(x, h, k1, k2, k3, k4);
         }
         self.stats.steps += self.substeps as u64;
         self.stats.evaluations += 4 * self.substeps as u64;
@@ -57,10 +56,32 @@ impl Rk4 {
     }
 }
 
+/// From this many state values the vector updates run across all cores (each value is
+/// its own update, so the numbers do not depend on the threads).
+const PARALLEL_MIN_LEN: usize = 1536;
+
+/// State values per rayon task of the vector updates.
+const VALUES_PER_TASK: usize = 3072;
+
 /// `out = x + a * k`.
 pub(crate) fn axpy(out: &mut [f64], x: &[f64], a: f64, k: &[f64]) {
-    for ((o, xi), ki) in out.iter_mut().zip(x).zip(k) {
-        *o = xi + a * ki;
+    let update = |((o, xi), ki): ((&mut f64, &f64), &f64)| *o = xi + a * ki;
+    if out.len() >= PARALLEL_MIN_LEN {
+        out.par_iter_mut().zip(x).zip(k).with_min_len(VALUES_PER_TASK).for_each(update);
+    } else {
+        out.iter_mut().zip(x).zip(k).for_each(update);
+    }
+}
+
+/// The RK4 step `x += h/6 (k1 + 2 k2 + 2 k3 + k4)`.
+fn combine(x: &mut [f64], h: f64, k1: &[f64], k2: &[f64], k3: &[f64], k4: &[f64]) {
+    let update = |((((xi, a), b), c), d): ((((&mut f64, &f64), &f64), &f64), &f64)| {
+        *xi += h / 6.0 * (a + 2.0 * b + 2.0 * c + d);
+    };
+    if x.len() >= PARALLEL_MIN_LEN {
+        x.par_iter_mut().zip(k1).zip(k2).zip(k3).zip(k4).with_min_len(VALUES_PER_TASK).for_each(update);
+    } else {
+        x.iter_mut().zip(k1).zip(k2).zip(k3).zip(k4).for_each(update);
     }
 }
 

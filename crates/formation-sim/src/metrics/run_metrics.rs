@@ -1,6 +1,7 @@
 //! The metrics of a whole run, accumulated every control period.
 
 use formation_core::Vec3;
+use rayon::prelude::*;
 use serde::Serialize;
 
 use super::formation_error::{FormationMetrics, FormationSample, FormationSummary};
@@ -10,6 +11,12 @@ use crate::spatial::ClosestPairSearch;
 
 /// Per-pair distance tables are kept up to this many agents.
 pub const PAIR_TABLE_MAX_AGENTS: usize = 64;
+
+/// From this many agents the per-agent sums are updated across all cores.
+const PARALLEL_MIN_AGENTS: usize = 256;
+
+/// Agents per rayon task of the per-agent sums.
+const AGENTS_PER_TASK: usize = 512;
 
 /// One sample of the scalar time series kept for the claims.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
@@ -122,36 +129,64 @@ impl RunMetrics {
         positions: &[Vec3<f64>],
         velocities: &[Vec3<f64>],
     ) -> Option<ClosestPair> {
-        self.samples += 1;
         let table = if self.pair_min.is_empty() { None } else { Some(&mut self.pair_buffer) };
         let closest = match table {
             Some(table) => closest_pair(positions, Some(table)),
             None => self.closest_search.find(positions),
         };
-        if let Some(c) = closest {
-            if self.min.is_none_or(|(m, _)| c.distance < m.distance) {
-                self.min = Some((c, time));
-            }
+        if closest.is_some() {
             for (k, d) in self.pair_buffer.iter().enumerate() {
                 if *d < self.pair_min[k].0 {
                     self.pair_min[k] = (*d, time);
                 }
             }
         }
-        let mut worst_disturbance = f64::NAN;
-        for (i, a) in agents.iter().enumerate() {
-            self.effort_sum[i] += a.effort;
-            self.effort_sq_sum[i] += a.effort * a.effort;
-            self.saturated[i] += a.saturated as u64;
-            self.non_finite[i] += a.non_finite_input as u64;
-            self.breached[i] += a.barrier_breached as u64;
-            self.truth_sq_sum[i] += a.disturbance * a.disturbance;
-            if let Some(e) = a.disturbance_error {
-                self.disturbance_sq_sum[i] += e * e;
-                self.disturbance_final[i] = e;
-                worst_disturbance = if worst_disturbance.is_nan() { e } else { worst_disturbance.max(e) };
-            }
+        self.record(time, agents, velocities, closest);
+        closest
+    }
+
+    /// [`RunMetrics::sample`] when the closest pair at `time` is already known, e.g. from
+    /// the neighbours the drones sensed: `closest` must be what [`closest_pair`] gives
+    /// (the per-pair table, kept up to 64 agents, is then not updated).
+    pub fn sample_with_closest(
+        &mut self,
+        time: f64,
+        agents: &[AgentSample],
+        velocities: &[Vec3<f64>],
+        closest: Option<ClosestPair>,
+    ) -> Option<ClosestPair> {
+        self.closest_search.remember(closest);
+        self.record(time, agents, velocities, closest);
+        closest
+    }
+
+    /// Everything of a sample but the per-pair table.
+    fn record(&mut self, time: f64, agents: &[AgentSample], velocities: &[Vec3<f64>], closest: Option<ClosestPair>) {
+        self.samples += 1;
+        if let Some(c) = closest
+            && self.min.is_none_or(|(m, _)| c.distance < m.distance)
+        {
+            self.min = Some((c, time));
         }
+        let worst_disturbance = if agents.len() >= PARALLEL_MIN_AGENTS {
+            self.accumulate_parallel(agents)
+        } else {
+            let mut worst = f64::NAN;
+            for (i, a) in agents.iter().enumerate() {
+                self.effort_sum[i] += a.effort;
+                self.effort_sq_sum[i] += a.effort * a.effort;
+                self.saturated[i] += a.saturated as u64;
+                self.non_finite[i] += a.non_finite_input as u64;
+                self.breached[i] += a.barrier_breached as u64;
+                self.truth_sq_sum[i] += a.disturbance * a.disturbance;
+                if let Some(e) = a.disturbance_error {
+                    self.disturbance_sq_sum[i] += e * e;
+                    self.disturbance_final[i] = e;
+                    worst = worst_of(worst, e);
+                }
+            }
+            worst
+        };
         self.series.push(SeriesPoint {
             time,
             min_distance: closest.map_or(f64::INFINITY, |c| c.distance),
@@ -160,7 +195,41 @@ impl RunMetrics {
         });
         self.final_velocities.clear();
         self.final_velocities.extend_from_slice(velocities);
-        closest
+    }
+
+    /// The per-agent sums of the sequential loop across all cores (each agent's sums are
+    /// its own); the worst disturbance error is a maximum, the same in any order.
+    fn accumulate_parallel(&mut self, agents: &[AgentSample]) -> f64 {
+        let effort = self.effort_sum.par_iter_mut().zip(self.effort_sq_sum.par_iter_mut());
+        let flags = self.saturated.par_iter_mut().zip(self.non_finite.par_iter_mut()).zip(self.breached.par_iter_mut());
+        let disturbance = self
+            .truth_sq_sum
+            .par_iter_mut()
+            .zip(self.disturbance_sq_sum.par_iter_mut())
+            .zip(self.disturbance_final.par_iter_mut());
+        agents
+            .par_iter()
+            .zip(effort)
+            .zip(flags)
+            .zip(disturbance)
+            .with_min_len(AGENTS_PER_TASK)
+            .map(|(((a, (sum, sq)), ((saturated, non_finite), breached)), ((truth, error_sq), error_final))| {
+                *sum += a.effort;
+                *sq += a.effort * a.effort;
+                *saturated += a.saturated as u64;
+                *non_finite += a.non_finite_input as u64;
+                *breached += a.barrier_breached as u64;
+                *truth += a.disturbance * a.disturbance;
+                match a.disturbance_error {
+                    Some(e) => {
+                        *error_sq += e * e;
+                        *error_final = e;
+                        e
+                    }
+                    None => f64::NAN,
+                }
+            })
+            .reduce(|| f64::NAN, worst_of)
     }
 
     /// The time series kept for the claims.
@@ -210,6 +279,18 @@ impl RunMetrics {
             barrier_breached_ticks: self.breached.iter().sum(),
             formation: self.formation.as_ref().map(|f| f.summary()),
         }
+    }
+}
+
+/// The larger of two disturbance errors, NaN standing for "none" (associative and
+/// commutative, so a parallel reduction gives the sequential loop's answer).
+fn worst_of(a: f64, b: f64) -> f64 {
+    if a.is_nan() {
+        b
+    } else if b.is_nan() {
+        a
+    } else {
+        a.max(b)
     }
 }
 

@@ -5,6 +5,7 @@ use core::ops::Range;
 use core::sync::atomic::{AtomicU64, Ordering};
 
 use formation_core::{Message, Received};
+use rayon::prelude::*;
 
 use super::config::NetworkConfig;
 use super::delay::RealisedDelay;
@@ -19,6 +20,12 @@ const HISTORY_MARGIN: f64 = 3.0;
 /// Most history slots a sender may keep (beyond, the run would not fit in memory).
 const MAX_HISTORY_SLOTS: f64 = 1.0e7;
 
+/// From this many agents the broadcast runs across all cores.
+const PARALLEL_MIN_AGENTS: usize = 256;
+
+/// Senders (or links) per rayon task of the broadcast.
+const PER_TASK: usize = 256;
+
 /// The simulated communication network: topology, per-link delays and losses, and the
 /// bounded history from which `v_j(t - T_ij(t))` is read (P0 section 3.3).
 #[derive(Debug)]
@@ -31,6 +38,15 @@ pub struct Network {
     senders: Vec<SenderHistory>,
     /// every link, sorted by receiver then sender
     links: Vec<Link>,
+    /// the distinct delays: one per link for `Random` profiles (their realisation depends
+    /// on the link), one per distinct profile otherwise
+    delays: Vec<RealisedDelay>,
+    /// `delays` index of every link
+    delay_of: Vec<u32>,
+    /// `delays[k]` at `delay_time` [s]: each distinct delay computed once per instant
+    delay_now: Vec<f64>,
+    /// the instant `delay_now` holds (NaN before the first broadcast)
+    delay_time: f64,
     /// in-links of agent `i` are `links[in_offsets[i]..in_offsets[i + 1]]`
     in_offsets: Vec<usize>,
     /// index `k` of the next due broadcast instant `k * period`
@@ -111,8 +127,11 @@ impl Network {
                 ),
             ));
         }
-        let capacity = (slots as usize).div_ceil(64) * 64;
-        let senders = initial.iter().enumerate().map(|(j, m)| SenderHistory::new(j as u16, capacity, m)).collect();
+        // a power of two (at least the 64 of one delivery bit word): slots are masks, not divisions
+        let capacity = (slots as usize).next_power_of_two().max(64);
+        let period = config.message_period;
+        let senders =
+            initial.iter().enumerate().map(|(j, m)| SenderHistory::new(j as u16, capacity, period, m)).collect();
         let mut in_offsets = vec![0usize; n_agents + 1];
         for (e, _) in &links {
             in_offsets[e.to + 1] += 1;
@@ -120,10 +139,26 @@ impl Network {
         for i in 0..n_agents {
             in_offsets[i + 1] += in_offsets[i];
         }
+        let mut delays: Vec<RealisedDelay> = Vec::new();
+        let mut delay_of = Vec::with_capacity(links.len());
+        let mut default_delay: Option<u32> = None;
         let links = links
             .into_iter()
             .map(|(e, d)| {
                 let delay = RealisedDelay::new(d, seed, e.from, e.to);
+                // the links of the default profile share one delay (but for `Random`, whose
+                // realisation is the link's); each override has its own
+                let shared = !delay.is_random() && *delay.profile() == config.delay;
+                match default_delay.filter(|_| shared) {
+                    Some(k) => delay_of.push(k),
+                    None => {
+                        delay_of.push(delays.len() as u32);
+                        if shared {
+                            default_delay = Some(delays.len() as u32);
+                        }
+                        delays.push(delay.clone());
+                    }
+                }
                 Link::new(e.from, e.to, e.weight, delay, seed, capacity)
             })
             .collect();
@@ -132,6 +167,10 @@ impl Network {
             loss: config.loss_probability,
             senders,
             links,
+            delay_now: vec![0.0; delays.len()],
+            delays,
+            delay_of,
+            delay_time: f64::NAN,
             in_offsets,
             next_broadcast: 0,
             broadcasts: 0,
@@ -145,7 +184,17 @@ impl Network {
     /// and draws its loss on each outgoing link (one random stream per link, so results
     /// do not depend on iteration order). Missing entries, non-finite or repeated times are
     /// skipped.
+    ///
+    /// It also evaluates every distinct link delay at `t`, once, for the receives at `t`.
+    /// From 256 agents the senders' pushes and the links' draws run across all cores: each
+    /// writes only its own history or link, so the result does not depend on the threads.
     pub fn broadcast(&mut self, t: f64, messages: &[Message<f64>]) {
+        if t.is_finite() && t.to_bits() != self.delay_time.to_bits() {
+            for (now, d) in self.delay_now.iter_mut().zip(&self.delays) {
+                *now = d.at(t);
+            }
+            self.delay_time = t;
+        }
         // tolerance so that accumulated control instants (0.1 + 0.2 ...) hit the schedule
         let due = self.next_broadcast as f64 * self.period - 1e-6 * self.period;
         if !t.is_finite() || t < due || t <= self.last_broadcast {
@@ -154,14 +203,26 @@ impl Network {
         self.next_broadcast = ((t / self.period + 1e-6).floor() as u64).saturating_add(1);
         self.broadcasts += 1;
         self.last_broadcast = t;
-        for (j, sender) in self.senders.iter_mut().enumerate() {
+        let push = |(j, sender): (usize, &mut SenderHistory)| {
             sender.fresh = messages.get(j).is_some_and(|m| sender.push(t, m));
+        };
+        let parallel = self.senders.len() >= PARALLEL_MIN_AGENTS;
+        if parallel {
+            self.senders.par_iter_mut().enumerate().with_min_len(PER_TASK).for_each(push);
+        } else {
+            self.senders.iter_mut().enumerate().for_each(push);
         }
-        for link in &mut self.links {
-            let sender = &self.senders[link.from];
+        let (senders, loss) = (&self.senders, self.loss);
+        let transmit = |link: &mut Link| {
+            let sender = &senders[link.from];
             if let (true, Some(seq)) = (sender.fresh, sender.last_seq()) {
-                link.transmit(seq, self.loss);
+                link.transmit(seq, loss);
             }
+        };
+        if parallel {
+            self.links.par_iter_mut().with_min_len(PER_TASK).for_each(transmit);
+        } else {
+            self.links.iter_mut().for_each(transmit);
         }
     }
 
@@ -174,8 +235,10 @@ impl Network {
     pub fn receive(&self, t: f64, receiver: usize, out: &mut Vec<Received<f64>>) {
         out.clear();
         let mut max_age: f64 = 0.0;
-        for link in &self.links[self.in_range(receiver)] {
-            let delay = link.delay.at(t);
+        let range = self.in_range(receiver);
+        let cached = t.to_bits() == self.delay_time.to_bits();
+        for (link, &k) in self.links[range.clone()].iter().zip(&self.delay_of[range]) {
+            let delay = if cached { self.delay_now[k as usize] } else { link.delay.at(t) };
             let delay = if delay.is_finite() && delay > 0.0 { delay } else { 0.0 };
             let message = match self.senders[link.from].read(t - delay, link) {
                 Read::Sample(m) => {

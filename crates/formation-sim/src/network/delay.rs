@@ -281,6 +281,16 @@ impl RealisedDelay {
     pub(crate) fn at(&self, t: f64) -> f64 {
         self.profile.value(t, self.key)
     }
+
+    /// The profile realised.
+    pub(crate) fn profile(&self) -> &DelayProfile {
+        &self.profile
+    }
+
+    /// Whether the realisation depends on the link (a `Random` profile).
+    pub(crate) fn is_random(&self) -> bool {
+        matches!(self.profile, DelayProfile::Random { .. })
+    }
 }
 
 /// A number naming the link `from -> to` (agent indices fit in 16 bits, see `Message::sender`).

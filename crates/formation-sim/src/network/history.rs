@@ -18,6 +18,8 @@ pub(crate) struct SenderHistory {
     initial: Message<f64>,
     /// whether this agent broadcast at the last broadcast instant
     pub(crate) fresh: bool,
+    /// `1 / message_period` [1/s]: first guess of where a time lies in the history
+    rate: f64,
 }
 
 /// How a delayed read was answered.
@@ -30,9 +32,10 @@ pub(crate) enum Read {
 }
 
 impl SenderHistory {
-    /// An empty history of `capacity` slots for agent `sender`, reading `initial` until it
-    /// broadcasts.
-    pub(crate) fn new(sender: u16, capacity: usize, initial: &Message<f64>) -> Self {
+    /// An empty history of `capacity` slots (a power of two) for agent `sender`, broadcasting about every
+    /// `period` seconds, reading `initial` until it broadcasts.
+    pub(crate) fn new(sender: u16, capacity: usize, period: f64, initial: &Message<f64>) -> Self {
+        debug_assert!(capacity.is_power_of_two());
         let initial = Message { sender, stamp: f64::NEG_INFINITY, ..*initial };
         Self {
             times: vec![f64::NEG_INFINITY; capacity],
@@ -40,6 +43,7 @@ impl SenderHistory {
             next_seq: 0,
             initial,
             fresh: false,
+            rate: 1.0 / period,
         }
     }
 
@@ -56,7 +60,7 @@ impl SenderHistory {
     }
 
     fn slot(&self, seq: u64) -> usize {
-        (seq % self.capacity()) as usize
+        (seq & (self.capacity() - 1)) as usize
     }
 
     /// Sequence number of the latest broadcast.
@@ -78,16 +82,42 @@ impl SenderHistory {
         true
     }
 
-    /// Number of kept broadcasts with time `<= tau` (binary search).
+    /// Time of the `m`-th kept broadcast (0 = the oldest), `m < len`, from the oldest's slot
+    /// `base` without a division.
+    #[inline]
+    fn time_at(&self, base: usize, m: u64) -> f64 {
+        let k = base + m as usize;
+        let capacity = self.times.len();
+        self.times[if k >= capacity { k - capacity } else { k }]
+    }
+
+    /// Number of kept broadcasts with time `<= tau`. The broadcasts come about every
+    /// `period`: the count is first guessed from the oldest time and checked against its
+    /// two neighbours (one or two reads); a binary search settles any other case. Times are
+    /// strictly increasing, so both give the one count bracketing `tau`.
     fn count_at_or_before(&self, tau: f64) -> u64 {
-        let (mut lo, mut hi) = (0u64, self.len());
-        // slots from the oldest's without a division per probe: `mid < capacity`
-        let (base, capacity) = (self.slot(self.oldest()), self.times.len());
+        let len = self.len();
+        let base = self.slot(self.oldest());
+        if len == 0 || !(tau >= self.time_at(base, 0)) {
+            return 0;
+        }
+        let guess = ((tau - self.time_at(base, 0)) * self.rate).floor();
+        if guess.is_finite() && guess >= 0.0 {
+            // count = guess + 1 if time(guess) <= tau < time(guess + 1)
+            let g = (guess as u64).min(len - 1);
+            if self.time_at(base, g) <= tau {
+                if g + 1 == len || self.time_at(base, g + 1) > tau {
+                    return g + 1;
+                }
+            } else if self.time_at(base, g - 1) <= tau {
+                // g >= 1 here: time(0) <= tau
+                return g;
+            }
+        }
+        let (mut lo, mut hi) = (0u64, len);
         while lo < hi {
             let mid = lo + (hi - lo) / 2;
-            let k = base + mid as usize;
-            let k = if k >= capacity { k - capacity } else { k };
-            if self.times[k] <= tau {
+            if self.time_at(base, mid) <= tau {
                 lo = mid + 1;
             } else {
                 hi = mid;
@@ -169,7 +199,7 @@ mod tests {
 
     #[test]
     fn history_never_grows_and_keeps_the_latest() {
-        let mut h = SenderHistory::new(0, 64, &message(0.0));
+        let mut h = SenderHistory::new(0, 64, 1.0, &message(0.0));
         let mut l = link(64);
         for k in 0..1000 {
             assert!(h.push(k as f64, &message(k as f64)));
@@ -183,8 +213,33 @@ mod tests {
     }
 
     #[test]
+    fn the_guessed_count_is_the_counted_one_on_any_schedule() {
+        // broadcasts every 0.01 s but for gaps and jitter (a control period that does not
+        // divide the message period), over a wrap-around of the 64 slots
+        let mut h = SenderHistory::new(0, 64, 0.01, &message(0.0));
+        let mut t = 0.0;
+        for k in 0..150u64 {
+            t += if k % 17 == 0 { 0.037 } else { 0.01 + 0.003 * (k % 3) as f64 };
+            assert!(h.push(t, &message(t)));
+        }
+        let times: Vec<f64> = (h.oldest()..h.next_seq).map(|s| h.times[h.slot(s)]).collect();
+        let (first, last) = (times[0], times[times.len() - 1]);
+        for q in 0..2000 {
+            let tau = first - 0.05 + (last - first + 0.1) * q as f64 / 1999.0;
+            let counted = times.iter().filter(|&&x| x <= tau).count() as u64;
+            assert_eq!(h.count_at_or_before(tau), counted, "tau = {tau}");
+        }
+        for &x in &times {
+            let at = times.iter().filter(|&&y| y <= x).count() as u64;
+            assert_eq!(h.count_at_or_before(x), at);
+        }
+        assert_eq!(h.count_at_or_before(f64::NAN), 0);
+        assert_eq!(h.count_at_or_before(f64::INFINITY), 64);
+    }
+
+    #[test]
     fn refuses_times_that_do_not_increase() {
-        let mut h = SenderHistory::new(0, 64, &message(0.0));
+        let mut h = SenderHistory::new(0, 64, 1.0, &message(0.0));
         assert!(h.push(1.0, &message(1.0)));
         assert!(!h.push(1.0, &message(1.0)));
         assert!(!h.push(0.5, &message(0.5)));

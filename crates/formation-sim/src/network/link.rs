@@ -29,9 +29,9 @@ pub(crate) struct Link {
 }
 
 impl Link {
-    /// A link whose record has `capacity` slots (a multiple of 64, the sender history's).
+    /// A link whose record has `capacity` slots (a power of two, at least 64: the sender history's).
     pub(crate) fn new(from: usize, to: usize, weight: f64, delay: RealisedDelay, seed: u64, capacity: usize) -> Self {
-        debug_assert!(capacity.is_multiple_of(64) && capacity > 0);
+        debug_assert!(capacity.is_power_of_two() && capacity >= 64);
         let rng = Rng::new(seed, LOSS_STREAM_TAG ^ link_id(from, to));
         Self { from, to, weight, delay, rng, bits: vec![0; capacity / 64], delivered: 0, lost: 0 }
     }
@@ -41,9 +41,17 @@ impl Link {
     }
 
     /// Draws whether the sender's broadcast `seq` gets through (probability `1 - loss`).
+    /// A certain outcome (`loss <= 0` or `>= 1`) draws nothing: the draw could not change
+    /// it, and the stream serves only this link's losses, whose probability is fixed.
     pub(crate) fn transmit(&mut self, seq: u64, loss: f64) {
-        let delivered = !self.rng.bernoulli(loss);
-        let pos = (seq % self.slots()) as usize;
+        let delivered = if loss <= 0.0 {
+            true
+        } else if loss >= 1.0 {
+            false
+        } else {
+            !self.rng.bernoulli(loss)
+        };
+        let pos = (seq & (self.slots() - 1)) as usize;
         let (w, b) = (pos / 64, pos % 64);
         if delivered {
             self.bits[w] |= 1 << b;
@@ -56,7 +64,7 @@ impl Link {
 
     /// Whether broadcast `seq` (still in the history) was delivered.
     pub(crate) fn is_delivered(&self, seq: u64) -> bool {
-        let pos = (seq % self.slots()) as usize;
+        let pos = (seq & (self.slots() - 1)) as usize;
         self.bits[pos / 64] >> (pos % 64) & 1 == 1
     }
 
@@ -69,7 +77,7 @@ impl Link {
             if s < oldest {
                 return None;
             }
-            let pos = (s % slots) as usize;
+            let pos = (s & (slots - 1)) as usize;
             let b = pos % 64;
             let mask = if b == 63 { u64::MAX } else { (1u64 << (b + 1)) - 1 };
             let word = self.bits[pos / 64] & mask;

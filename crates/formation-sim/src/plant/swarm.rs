@@ -67,6 +67,8 @@ impl<M: AgentModel> Plant for Swarm<M> {
 
     fn derivative<E: Environment>(&self, t: f64, x: &[f64], inputs: &[Actuation<f64>], env: &E, dx: &mut [f64]) {
         let n = M::STATE_LEN;
+        // the force common to all agents (its sines) once for the swarm
+        let env = &AtInstant::new(env, t);
         if self.agents.len() >= PARALLEL_MIN_AGENTS {
             // each agent's derivative reads only its own state: the same numbers on any thread
             self.agents
@@ -98,7 +100,19 @@ impl<M: AgentModel> Plant for Swarm<M> {
 
     fn check(&self, x: &[f64]) -> Result<(), PlantFault> {
         let n = M::STATE_LEN;
-        for (agent, (model, xi)) in self.agents.iter().zip(x.chunks_exact(n)).enumerate() {
+        // large swarms: the first faulty agent found across all cores, its fault told below
+        let first = if self.agents.len() >= PARALLEL_MIN_AGENTS {
+            let faulty = |(model, xi): (&M, &[f64])| xi.iter().any(|v| !v.is_finite()) || model.fault(xi).is_some();
+            let chunk = |(models, xs): (&[M], &[f64])| models.iter().zip(xs.chunks_exact(n)).any(faulty);
+            let chunks = self.agents.par_chunks(AGENTS_PER_TASK).zip(x.par_chunks(n * AGENTS_PER_TASK));
+            match chunks.position_first(chunk) {
+                Some(c) => c * AGENTS_PER_TASK,
+                None => return Ok(()),
+            }
+        } else {
+            0
+        };
+        for (agent, (model, xi)) in self.agents.iter().zip(x.chunks_exact(n)).enumerate().skip(first) {
             if let Some(i) = xi.iter().position(|v| !v.is_finite()) {
                 return Err(PlantFault { agent, reason: format!("state component {i} is not finite ({})", xi[i]) });
             }
@@ -123,6 +137,43 @@ impl<M: AgentModel> Plant for Swarm<M> {
     ) -> Option<LimitActivity> {
         let n = M::STATE_LEN;
         self.agents[i].limits(&x[i * n..(i + 1) * n], input, env.force(i, t))
+    }
+}
+
+/// An environment with its common force evaluated once at `t` (see
+/// [`Environment::common_force`]): every agent's force at `t` is the one `env` gives, bit
+/// for bit, without each agent evaluating the common profiles again.
+pub(crate) struct AtInstant<'a, E: Environment> {
+    env: &'a E,
+    t: f64,
+    common: Option<Vec3<f64>>,
+}
+
+impl<'a, E: Environment> AtInstant<'a, E> {
+    /// `env` held at `t` [s].
+    pub(crate) fn new(env: &'a E, t: f64) -> Self {
+        Self { env, t, common: env.common_force(t) }
+    }
+}
+
+impl<E: Environment> Environment for AtInstant<'_, E> {
+    fn force(&self, agent: usize, t: f64) -> Vec3<f64> {
+        match &self.common {
+            Some(common) if t.to_bits() == self.t.to_bits() => self.env.force_beside(agent, t, common),
+            _ => self.env.force(agent, t),
+        }
+    }
+
+    fn wind(&self, agent: usize, t: f64) -> Vec3<f64> {
+        self.env.wind(agent, t)
+    }
+
+    fn common_force(&self, t: f64) -> Option<Vec3<f64>> {
+        if t.to_bits() == self.t.to_bits() { self.common } else { self.env.common_force(t) }
+    }
+
+    fn force_beside(&self, agent: usize, t: f64, common: &Vec3<f64>) -> Vec3<f64> {
+        self.env.force_beside(agent, t, common)
     }
 }
 

@@ -3,12 +3,14 @@
 //! controller, so they run in parallel (rayon) with the results of the sequential loop,
 //! whatever the number of threads.
 
+use std::cell::RefCell;
 use std::time::{Duration, Instant};
 
 use formation_core::{Observation, Received, SensedNeighbour};
 use rayon::prelude::*;
 
 use super::Simulation;
+use super::swarm_phases::NO_NEAREST;
 use crate::spatial::sense_within;
 
 /// From this many drones sensing goes through the cell grid (the pair table of the
@@ -29,6 +31,12 @@ struct Scratch {
     near: Vec<u32>,
 }
 
+thread_local! {
+    /// Each pool thread keeps its buffers from step to step (their contents never carry
+    /// over: every drone clears them first), so the step does not allocate.
+    static SCRATCH: RefCell<Scratch> = RefCell::new(Scratch::default());
+}
+
 impl Simulation {
     /// The body of the sequential loop of `step_with` (no outside commands) for every drone,
     /// in parallel: disturbance estimate, receive, sense, tick, input.
@@ -42,31 +50,49 @@ impl Simulation {
             .zip(self.ticks.par_iter_mut())
             .zip(self.inputs.par_iter_mut())
             .zip(self.estimates.par_iter_mut())
+            .zip(self.nearest.par_iter_mut())
             .enumerate()
             .with_min_len(AGENTS_PER_TASK)
-            .map_init(Scratch::default, |s, (i, (((controller, tick), input), estimate))| {
-                *estimate = controller.disturbance_estimate();
-                network.receive(t, i, &mut s.received);
-                sense_within(grid, positions, velocities, i, range, &mut s.sensed, &mut s.near);
-                let observation = Observation {
-                    time: t,
-                    own: own[i],
-                    received: &s.received,
-                    sensed: &s.sensed,
-                    obstacles: &[],
-                    target: None,
-                    leader: leader.filter(|l| l.is_pinned(i)).map(|l| l.at(t)),
-                };
-                let started = Instant::now();
-                controller.tick(&observation, dt, tick);
-                let spent = started.elapsed();
-                if let Some(a) = tick.actuation {
-                    *input = a;
-                }
-                spent
+            .map(|(i, ((((controller, tick), input), estimate), nearest))| {
+                SCRATCH.with_borrow_mut(|s| {
+                    *estimate = controller.disturbance_estimate();
+                    network.receive(t, i, &mut s.received);
+                    sense_within(grid, positions, velocities, i, range, &mut s.sensed, &mut s.near);
+                    *nearest = nearest_above(i, &s.sensed);
+                    let observation = Observation {
+                        time: t,
+                        own: own[i],
+                        received: &s.received,
+                        sensed: &s.sensed,
+                        obstacles: &[],
+                        target: None,
+                        leader: leader.filter(|l| l.is_pinned(i)).map(|l| l.at(t)),
+                    };
+                    let started = Instant::now();
+                    controller.tick(&observation, dt, tick);
+                    let spent = started.elapsed();
+                    if let Some(a) = tick.actuation {
+                        *input = a;
+                    }
+                    spent
+                })
             })
             .sum();
         self.controller_time += elapsed;
         self.controller_ticks += self.controllers.len() as u64;
+        self.nearest_step = Some(self.step);
     }
+}
+
+/// The nearest of the sensed drones `j > i` as `(|p_i - p_j|^2, j)`, the first in `j` on
+/// ties (`sensed` is in increasing `j`); [`NO_NEAREST`] when there is none.
+fn nearest_above(i: usize, sensed: &[SensedNeighbour<f64>]) -> (f64, u32) {
+    let mut best = NO_NEAREST;
+    for s in sensed.iter().filter(|s| usize::from(s.id) > i) {
+        let d2 = s.relative_position.norm_squared();
+        if d2 < best.0 {
+            best = (d2, u32::from(s.id));
+        }
+    }
+    best
 }

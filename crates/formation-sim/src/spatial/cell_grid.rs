@@ -125,8 +125,10 @@ impl CellGrid {
     /// points within one edge of each other adjacent, so queries stay exact).
     #[inline]
     fn coords(&self, p: &Vec3<f64>) -> [usize; 3] {
+        // `as` truncates, which is the floor for the positive values it sees (and a single
+        // instruction, where `floor` is a call on x86-64 without SSE4.1)
         [0, 1, 2].map(|k| {
-            let c = ((p[k] - self.origin[k]) / self.cell).floor();
+            let c = (p[k] - self.origin[k]) / self.cell;
             if c <= 0.0 { 0 } else { (c as usize).min(self.dims[k] - 1) }
         })
     }

@@ -64,7 +64,8 @@ impl ClosestPairSearch {
         self.remember(found.or_else(|| closest_pair(positions, None)))
     }
 
-    fn remember(&mut self, c: Option<ClosestPair>) -> Option<ClosestPair> {
+    /// Remembers `c` as the last closest pair (its distance then bounds the next search).
+    pub fn remember(&mut self, c: Option<ClosestPair>) -> Option<ClosestPair> {
         self.last = c.map(|c| c.pair);
         c
     }

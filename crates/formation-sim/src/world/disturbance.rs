@@ -148,11 +148,26 @@ impl Disturbances {
     /// Sum of the explicit force disturbances on `agent` at time `t` [N] (zero for an
     /// index out of range).
     pub fn force(&self, agent: usize, t: f64) -> Vector3<f64> {
+        if agent >= self.n_agents {
+            return Vector3::zeros();
+        }
+        self.force_beside(agent, t, self.common_force(t))
+    }
+
+    /// The sum of the force profiles acting on every agent at time `t` [N]: the same for all,
+    /// so a swarm evaluates it (and its sines) once per instant.
+    pub fn common_force(&self, t: f64) -> Vector3<f64> {
+        self.common_forces.iter().fold(Vector3::zeros(), |sum, p| sum + p.value(t))
+    }
+
+    /// [`Disturbances::force`] on `agent` at `t` from `common = common_force(t)`: the same
+    /// sum in the same order (zero for an index out of range).
+    pub fn force_beside(&self, agent: usize, t: f64, common: Vector3<f64>) -> Vector3<f64> {
         let listed = match (self.listed_start.get(agent), self.listed_start.get(agent + 1)) {
             (Some(&from), Some(&to)) => &self.listed_forces[from..to],
             _ => return Vector3::zeros(),
         };
-        self.common_forces.iter().chain(listed).fold(Vector3::zeros(), |sum, p| sum + p.value(t))
+        listed.iter().fold(common, |sum, p| sum + p.value(t))
     }
 
     /// Wind at `agent` at time `t` [m/s]: mean + gusts(t) + the agent's turbulence, held
