@@ -8,15 +8,14 @@ pub trait Environment: Sync {
     fn force(&self, agent: usize, t: f64) -> Vec3<f64>;
     /// wind velocity at the drone [m/s]
     fn wind(&self, agent: usize, t: f64) -> Vec3<f64>;
-    /// The part of the force that is the same for every agent at `t`, where the environment
-    /// splits its force so (then `force_beside(agent, t, &common)` is `force(agent, t)` bit
-    /// for bit): a swarm evaluates it once per instant instead of once per agent.
-    fn common_force(&self, _t: f64) -> Option<Vec3<f64>> {
+    /// `force(agent, t)`, bit for bit, where it is the same for every agent at `t`: a
+    /// swarm then evaluates it (its sines) once per instant instead of once per agent.
+    fn uniform_force(&self, _t: f64) -> Option<Vec3<f64>> {
         None
     }
-    /// `force(agent, t)` from the common part `common_force(t)`.
-    fn force_beside(&self, agent: usize, t: f64, _common: &Vec3<f64>) -> Vec3<f64> {
-        self.force(agent, t)
+    /// `wind(agent, t)`, bit for bit, where it is the same for every agent at `t`.
+    fn uniform_wind(&self, _t: f64) -> Option<Vec3<f64>> {
+        None
     }
 }
 
@@ -43,11 +42,11 @@ impl Environment for crate::world::Disturbances {
         crate::world::Disturbances::wind(self, agent, t)
     }
 
-    fn common_force(&self, t: f64) -> Option<Vec3<f64>> {
-        Some(crate::world::Disturbances::common_force(self, t))
+    fn uniform_force(&self, t: f64) -> Option<Vec3<f64>> {
+        crate::world::Disturbances::uniform_force(self, t)
     }
 
-    fn force_beside(&self, agent: usize, t: f64, common: &Vec3<f64>) -> Vec3<f64> {
-        crate::world::Disturbances::force_beside(self, agent, t, *common)
+    fn uniform_wind(&self, t: f64) -> Option<Vec3<f64>> {
+        crate::world::Disturbances::uniform_wind(self, t)
     }
 }

@@ -67,7 +67,7 @@ impl<M: AgentModel> Plant for Swarm<M> {
 
     fn derivative<E: Environment>(&self, t: f64, x: &[f64], inputs: &[Actuation<f64>], env: &E, dx: &mut [f64]) {
         let n = M::STATE_LEN;
-        // the force common to all agents (its sines) once for the swarm
+        // a force or wind the same for all agents (its sines) once for the swarm
         let env = &AtInstant::new(env, t);
         if self.agents.len() >= PARALLEL_MIN_AGENTS {
             // each agent's derivative reads only its own state: the same numbers on any thread
@@ -140,40 +140,44 @@ impl<M: AgentModel> Plant for Swarm<M> {
     }
 }
 
-/// An environment with its common force evaluated once at `t` (see
-/// [`Environment::common_force`]): every agent's force at `t` is the one `env` gives, bit
-/// for bit, without each agent evaluating the common profiles again.
+/// An environment held at `t`: where its force or wind is the same for every agent at `t`
+/// (see [`Environment::uniform_force`]), it is evaluated once, and every agent of the swarm
+/// gets the value `env` would give it, bit for bit.
 pub(crate) struct AtInstant<'a, E: Environment> {
     env: &'a E,
     t: f64,
-    common: Option<Vec3<f64>>,
+    force: Option<Vec3<f64>>,
+    wind: Option<Vec3<f64>>,
 }
 
 impl<'a, E: Environment> AtInstant<'a, E> {
     /// `env` held at `t` [s].
     pub(crate) fn new(env: &'a E, t: f64) -> Self {
-        Self { env, t, common: env.common_force(t) }
+        Self { env, t, force: env.uniform_force(t), wind: env.uniform_wind(t) }
     }
 }
 
 impl<E: Environment> Environment for AtInstant<'_, E> {
     fn force(&self, agent: usize, t: f64) -> Vec3<f64> {
-        match &self.common {
-            Some(common) if t.to_bits() == self.t.to_bits() => self.env.force_beside(agent, t, common),
+        match self.force {
+            Some(f) if t.to_bits() == self.t.to_bits() => f,
             _ => self.env.force(agent, t),
         }
     }
 
     fn wind(&self, agent: usize, t: f64) -> Vec3<f64> {
-        self.env.wind(agent, t)
+        match self.wind {
+            Some(w) if t.to_bits() == self.t.to_bits() => w,
+            _ => self.env.wind(agent, t),
+        }
     }
 
-    fn common_force(&self, t: f64) -> Option<Vec3<f64>> {
-        if t.to_bits() == self.t.to_bits() { self.common } else { self.env.common_force(t) }
+    fn uniform_force(&self, t: f64) -> Option<Vec3<f64>> {
+        if t.to_bits() == self.t.to_bits() { self.force } else { self.env.uniform_force(t) }
     }
 
-    fn force_beside(&self, agent: usize, t: f64, common: &Vec3<f64>) -> Vec3<f64> {
-        self.env.force_beside(agent, t, common)
+    fn uniform_wind(&self, t: f64) -> Option<Vec3<f64>> {
+        if t.to_bits() == self.t.to_bits() { self.wind } else { self.env.uniform_wind(t) }
     }
 }
 

@@ -127,10 +127,12 @@ impl CellGrid {
     fn coords(&self, p: &Vec3<f64>) -> [usize; 3] {
         // `as` truncates, which is the floor for the positive values it sees (and a single
         // instruction, where `floor` is a call on x86-64 without SSE4.1)
-        [0, 1, 2].map(|k| {
-            let c = (p[k] - self.origin[k]) / self.cell;
-            if c <= 0.0 { 0 } else { (c as usize).min(self.dims[k] - 1) }
-        })
+        let along = |x: f64, origin: f64, cells: usize| {
+            let c = (x - origin) / self.cell;
+            if c <= 0.0 { 0 } else { (c as usize).min(cells - 1) }
+        };
+        let ([ox, oy, oz], [nx, ny, nz]) = (self.origin, self.dims);
+        [along(p.x, ox, nx), along(p.y, oy, ny), along(p.z, oz, nz)]
     }
 
     #[inline]

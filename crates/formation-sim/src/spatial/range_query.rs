@@ -33,10 +33,14 @@ pub fn sense_within(
                 }
             });
             near.sort_unstable();
-            for &j in near.iter() {
+            out.extend(near.iter().map(|&j| {
                 let j = j as usize;
-                push(out, j, p_i - positions[j]);
-            }
+                SensedNeighbour {
+                    id: j as u16,
+                    relative_position: p_i - positions[j],
+                    relative_velocity: v_i - velocities[j],
+                }
+            }));
         }
         _ => {
             for (j, p_j) in positions.iter().enumerate() {

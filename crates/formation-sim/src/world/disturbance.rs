@@ -148,26 +148,28 @@ impl Disturbances {
     /// Sum of the explicit force disturbances on `agent` at time `t` [N] (zero for an
     /// index out of range).
     pub fn force(&self, agent: usize, t: f64) -> Vector3<f64> {
-        if agent >= self.n_agents {
-            return Vector3::zeros();
-        }
-        self.force_beside(agent, t, self.common_force(t))
-    }
-
-    /// The sum of the force profiles acting on every agent at time `t` [N]: the same for all,
-    /// so a swarm evaluates it (and its sines) once per instant.
-    pub fn common_force(&self, t: f64) -> Vector3<f64> {
-        self.common_forces.iter().fold(Vector3::zeros(), |sum, p| sum + p.value(t))
-    }
-
-    /// [`Disturbances::force`] on `agent` at `t` from `common = common_force(t)`: the same
-    /// sum in the same order (zero for an index out of range).
-    pub fn force_beside(&self, agent: usize, t: f64, common: Vector3<f64>) -> Vector3<f64> {
         let listed = match (self.listed_start.get(agent), self.listed_start.get(agent + 1)) {
             (Some(&from), Some(&to)) => &self.listed_forces[from..to],
             _ => return Vector3::zeros(),
         };
-        listed.iter().fold(common, |sum, p| sum + p.value(t))
+        self.common_forces.iter().chain(listed).fold(Vector3::zeros(), |sum, p| sum + p.value(t))
+    }
+
+    /// [`Disturbances::force`] at `t`, the same sum in the same order, when no force acts on
+    /// listed agents only: then it is the same for every agent, and a swarm evaluates it
+    /// (its sines) once per instant.
+    pub fn uniform_force(&self, t: f64) -> Option<Vector3<f64>> {
+        self.listed_forces
+            .is_empty()
+            .then(|| self.common_forces.iter().fold(Vector3::zeros(), |sum, p| sum + p.value(t)))
+    }
+
+    /// [`Disturbances::wind`] at `t`, the same sum in the same order, without turbulence (the
+    /// only part that differs between agents).
+    pub fn uniform_wind(&self, t: f64) -> Option<Vector3<f64>> {
+        self.turbulence
+            .is_none()
+            .then(|| self.gusts.iter().fold(self.mean_wind + Vector3::zeros(), |sum, g| sum + g.value(t)))
     }
 
     /// Wind at `agent` at time `t` [m/s]: mean + gusts(t) + the agent's turbulence, held
@@ -247,6 +249,26 @@ sample_period = 0.01
 
     fn example() -> DisturbanceConfig {
         toml::from_str::<Scenario>(EXAMPLE).unwrap().disturbance
+    }
+
+    #[test]
+    fn uniform_force_and_wind_are_every_agents_bit_for_bit() {
+        // the example has listed forces and turbulence: nothing is uniform
+        let d = Disturbances::new(&example(), 4, 1).unwrap();
+        assert_eq!((d.uniform_force(6.0), d.uniform_wind(6.0)), (None, None));
+        // forces on every agent only, gusts without turbulence: the same for all
+        let mut c = example();
+        c.forces.retain(|f| f.agents == AgentSelector::All);
+        c.wind.turbulence = None;
+        let d = Disturbances::new(&c, 4, 1).unwrap();
+        for t in [0.0, 1.3, 11.5] {
+            let (force, wind) = (d.uniform_force(t).unwrap(), d.uniform_wind(t).unwrap());
+            for a in 0..4 {
+                assert_eq!(force.map(f64::to_bits), d.force(a, t).map(f64::to_bits));
+                assert_eq!(wind.map(f64::to_bits), d.wind(a, t).map(f64::to_bits));
+            }
+        }
+        assert_ne!(d.uniform_wind(11.5), d.uniform_wind(0.0), "the gust blows at 11.5 s");
     }
 
     fn sinusoid_p1(t: f64) -> Vector3<f64> {
