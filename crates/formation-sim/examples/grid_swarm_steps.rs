@@ -1,8 +1,9 @@
 //! Runs the grid swarm of the throughput benchmark for a few control steps, for
 //! deterministic profiling (`valgrind --tool=callgrind`, `perf stat -e instructions`):
-//! `grid_swarm_steps N STEPS [THREADS]` builds the swarm of N drones, takes one warm-up
-//! step, then STEPS steps, on THREADS rayon threads (default 1), and prints the final
-//! closest pair so that nothing is optimised away.
+//! `grid_swarm_steps N STEPS [THREADS] [no-delay]` builds the swarm of N drones, takes one
+//! warm-up step, then STEPS steps, on THREADS rayon threads (default 1), and prints the
+//! final closest pair so that nothing is optimised away; `no-delay` removes the links'
+//! delays (every read is then of the latest broadcast, for cache comparisons).
 
 use formation_sim::scenario::grid_swarm::GridSwarm;
 use formation_sim::{RunOptions, Simulation};
@@ -20,7 +21,12 @@ fn main() {
     };
     pool.install(|| {
         let scenario = match (GridSwarm { duration: 1.0e5, ..GridSwarm::of(n) }).scenario() {
-            Ok(s) => s,
+            Ok(mut s) => {
+                if std::env::args().any(|a| a == "no-delay") {
+                    s.network.delay = formation_sim::network::DelayProfile::None;
+                }
+                s
+            }
             Err(e) => {
                 eprintln!("grid swarm of {n}: {e}");
                 std::process::exit(1);

@@ -75,13 +75,16 @@ pub(crate) fn axpy(out: &mut [f64], x: &[f64], a: f64, k: &[f64]) {
 
 /// The RK4 step `x += h/6 (k1 + 2 k2 + 2 k3 + k4)`.
 fn combine(x: &mut [f64], h: f64, k1: &[f64], k2: &[f64], k3: &[f64], k4: &[f64]) {
-    let update = |((((xi, a), b), c), d): ((((&mut f64, &f64), &f64), &f64), &f64)| {
-        *xi += h / 6.0 * (a + 2.0 * b + 2.0 * c + d);
+    // the values `start..` of `x`
+    let update = |start: usize, xs: &mut [f64]| {
+        for (i, xi) in (start..).zip(xs.iter_mut()) {
+            *xi += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        }
     };
     if x.len() >= PARALLEL_MIN_LEN {
-        x.par_iter_mut().zip(k1).zip(k2).zip(k3).zip(k4).with_min_len(VALUES_PER_TASK).for_each(update);
+        x.par_chunks_mut(VALUES_PER_TASK).enumerate().for_each(|(c, xs)| update(c * VALUES_PER_TASK, xs));
     } else {
-        x.iter_mut().zip(k1).zip(k2).zip(k3).zip(k4).for_each(update);
+        update(0, x);
     }
 }
 

@@ -98,7 +98,7 @@ impl SenderHistory {
     fn count_at_or_before(&self, tau: f64) -> u64 {
         let len = self.len();
         let base = self.slot(self.oldest());
-        if len == 0 || !(tau >= self.time_at(base, 0)) {
+        if len == 0 || tau.is_nan() || tau < self.time_at(base, 0) {
             return 0;
         }
         let guess = ((tau - self.time_at(base, 0)) * self.rate).floor();
