@@ -54,7 +54,7 @@ impl Simulation {
             .enumerate()
             .with_min_len(AGENTS_PER_TASK)
             .map(|(i, ((((controller, tick), input), estimate), nearest))| {
-                SCRATCH.with_borrow_mut(|s| {
+                with_scratch(|s| {
                     *estimate = controller.disturbance_estimate();
                     network.receive(t, i, &mut s.received);
                     sense_within(grid, positions, velocities, i, range, &mut s.sensed, &mut s.near);
@@ -82,6 +82,15 @@ impl Simulation {
         self.controller_ticks += self.controllers.len() as u64;
         self.nearest_step = Some(self.step);
     }
+}
+
+/// Runs `f` with this thread's buffers, or with fresh ones should they be in use already
+/// (a tick that waited on the pool and ran another drone's task on this thread).
+fn with_scratch<R>(f: impl FnOnce(&mut Scratch) -> R) -> R {
+    SCRATCH.with(|cell| match cell.try_borrow_mut() {
+        Ok(mut s) => f(&mut s),
+        Err(_) => f(&mut Scratch::default()),
+    })
 }
 
 /// The nearest of the sensed drones `j > i` as `(|p_i - p_j|^2, j)`, the first in `j` on
