@@ -8,6 +8,15 @@ pub trait Environment: Sync {
     fn force(&self, agent: usize, t: f64) -> Vec3<f64>;
     /// wind velocity at the drone [m/s]
     fn wind(&self, agent: usize, t: f64) -> Vec3<f64>;
+    /// `force(agent, t)`, bit for bit, where it is the same for every agent at `t`: a
+    /// swarm then evaluates it (its sines) once per instant instead of once per agent.
+    fn uniform_force(&self, _t: f64) -> Option<Vec3<f64>> {
+        None
+    }
+    /// `wind(agent, t)`, bit for bit, where it is the same for every agent at `t`.
+    fn uniform_wind(&self, _t: f64) -> Option<Vec3<f64>> {
+        None
+    }
 }
 
 /// No force, no wind.
@@ -31,5 +40,13 @@ impl Environment for crate::world::Disturbances {
 
     fn wind(&self, agent: usize, t: f64) -> Vec3<f64> {
         crate::world::Disturbances::wind(self, agent, t)
+    }
+
+    fn uniform_force(&self, t: f64) -> Option<Vec3<f64>> {
+        crate::world::Disturbances::uniform_force(self, t)
+    }
+
+    fn uniform_wind(&self, t: f64) -> Option<Vec3<f64>> {
+        crate::world::Disturbances::uniform_wind(self, t)
     }
 }

@@ -67,6 +67,8 @@ impl<M: AgentModel> Plant for Swarm<M> {
 
     fn derivative<E: Environment>(&self, t: f64, x: &[f64], inputs: &[Actuation<f64>], env: &E, dx: &mut [f64]) {
         let n = M::STATE_LEN;
+        // a force or wind the same for all agents (its sines) once for the swarm
+        let env = &AtInstant::new(env, t);
         if self.agents.len() >= PARALLEL_MIN_AGENTS {
             // each agent's derivative reads only its own state: the same numbers on any thread
             self.agents
@@ -98,7 +100,19 @@ impl<M: AgentModel> Plant for Swarm<M> {
 
     fn check(&self, x: &[f64]) -> Result<(), PlantFault> {
         let n = M::STATE_LEN;
-        for (agent, (model, xi)) in self.agents.iter().zip(x.chunks_exact(n)).enumerate() {
+        // large swarms: the first faulty agent found across all cores, its fault told below
+        let first = if self.agents.len() >= PARALLEL_MIN_AGENTS {
+            let faulty = |(model, xi): (&M, &[f64])| xi.iter().any(|v| !v.is_finite()) || model.fault(xi).is_some();
+            let chunk = |(models, xs): (&[M], &[f64])| models.iter().zip(xs.chunks_exact(n)).any(faulty);
+            let chunks = self.agents.par_chunks(AGENTS_PER_TASK).zip(x.par_chunks(n * AGENTS_PER_TASK));
+            match chunks.position_first(chunk) {
+                Some(c) => c * AGENTS_PER_TASK,
+                None => return Ok(()),
+            }
+        } else {
+            0
+        };
+        for (agent, (model, xi)) in self.agents.iter().zip(x.chunks_exact(n)).enumerate().skip(first) {
             if let Some(i) = xi.iter().position(|v| !v.is_finite()) {
                 return Err(PlantFault { agent, reason: format!("state component {i} is not finite ({})", xi[i]) });
             }
@@ -123,6 +137,47 @@ impl<M: AgentModel> Plant for Swarm<M> {
     ) -> Option<LimitActivity> {
         let n = M::STATE_LEN;
         self.agents[i].limits(&x[i * n..(i + 1) * n], input, env.force(i, t))
+    }
+}
+
+/// An environment held at `t`: where its force or wind is the same for every agent at `t`
+/// (see [`Environment::uniform_force`]), it is evaluated once, and every agent of the swarm
+/// gets the value `env` would give it, bit for bit.
+pub(crate) struct AtInstant<'a, E: Environment> {
+    env: &'a E,
+    t: f64,
+    force: Option<Vec3<f64>>,
+    wind: Option<Vec3<f64>>,
+}
+
+impl<'a, E: Environment> AtInstant<'a, E> {
+    /// `env` held at `t` [s].
+    pub(crate) fn new(env: &'a E, t: f64) -> Self {
+        Self { env, t, force: env.uniform_force(t), wind: env.uniform_wind(t) }
+    }
+}
+
+impl<E: Environment> Environment for AtInstant<'_, E> {
+    fn force(&self, agent: usize, t: f64) -> Vec3<f64> {
+        match self.force {
+            Some(f) if t.to_bits() == self.t.to_bits() => f,
+            _ => self.env.force(agent, t),
+        }
+    }
+
+    fn wind(&self, agent: usize, t: f64) -> Vec3<f64> {
+        match self.wind {
+            Some(w) if t.to_bits() == self.t.to_bits() => w,
+            _ => self.env.wind(agent, t),
+        }
+    }
+
+    fn uniform_force(&self, t: f64) -> Option<Vec3<f64>> {
+        if t.to_bits() == self.t.to_bits() { self.force } else { self.env.uniform_force(t) }
+    }
+
+    fn uniform_wind(&self, t: f64) -> Option<Vec3<f64>> {
+        if t.to_bits() == self.t.to_bits() { self.wind } else { self.env.uniform_wind(t) }
     }
 }
 
