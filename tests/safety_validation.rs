@@ -46,12 +46,22 @@ fn bad_filter_parameters_name_their_key() {
 
 #[test]
 fn plants_without_an_inertial_force_input_are_refused() {
-    // P4's quadrotors take thrust and torques: refused at `safety.filter`, naming the plant
-    let p4 = std::fs::read_to_string(common::scenario_path("p4_pid_no_delay")).expect("shipped");
+    // P1's kinematic fixed-wing takes speed, heading and path-angle commands: refused at
+    // `safety.filter`, naming the plant (P4's quadrotors are filtered since the quadrotor case)
+    let p1 = std::fs::read_to_string(common::scenario_path("p1_pbsmc_formation")).expect("shipped");
     let (key, _, message) =
-        refused(&format!("{p4}\n[safety]\nfilter = \"cbf\"\nsafety_distance = 1.0\nmax_force = 5.0\n"));
+        refused(&format!("{p1}\n[safety]\nfilter = \"cbf\"\nsafety_distance = 1.0\nmax_force = 5.0\n"));
     assert_eq!(key, "safety.filter");
-    assert!(message.contains("quadrotor") && message.contains("double_integrator"), "{message}");
+    assert!(message.contains("kinematic_fixed_wing") && message.contains("double_integrator"), "{message}");
+    let p4 = std::fs::read_to_string(common::scenario_path("p4_pid_no_delay")).expect("shipped");
+    assert!(
+        Scenario::from_toml(&format!("{p4}\n[safety]\nfilter = \"cbf\"\nsafety_distance = 1.0\n"), "<safety>").is_ok()
+    );
+    // P2's slung-load plant stays refused, saying why
+    let p2 = std::fs::read_to_string(common::scenario_path("p2_slung_load_transport")).expect("shipped");
+    let (key, _, message) = refused(&format!("{p2}\n[safety]\nfilter = \"cbf\"\nsafety_distance = 1.0\n"));
+    assert_eq!(key, "safety.filter");
+    assert!(message.contains("quadrotor_slung_load"), "{message}");
     // P0's fixed-wing point mass is filtered in inertial acceleration since issue 10 item 2a
     let p0 = std::fs::read_to_string(common::scenario_path("p0_collision_free_formation")).expect("shipped");
     assert!(Scenario::from_toml(&format!("{p0}\n[safety]\nfilter = \"cbf\"\n"), "<safety>").is_ok());

@@ -182,7 +182,7 @@ pub fn build_controller(s: &Scenario, i: usize) -> Result<Box<dyn AgentControlle
 pub const DELAY_CAPACITY: usize = 1024;
 
 /// Mass, gravity, thrust limit and period for a thrust-and-torque controller: needs `[plant.quadrotor]`.
-fn quadrotor_airframe(s: &Scenario, i: usize) -> Result<Airframe, ConfigError> {
+pub(crate) fn quadrotor_airframe(s: &Scenario, i: usize) -> Result<Airframe, ConfigError> {
     match &s.plant {
         PlantConfig::Quadrotor(q) => Ok(Airframe {
             mass: s.agents[i].mass,
@@ -217,7 +217,7 @@ fn kinematic_limits(s: &Scenario) -> Result<KinematicLimits<f64>, ConfigError> {
 }
 
 /// A P4 controller's parameter error at its scenario key.
-fn p4_param_error(s: &Scenario, i: usize, e: ParamError) -> ConfigError {
+pub(crate) fn p4_param_error(s: &Scenario, i: usize, e: ParamError) -> ConfigError {
     let key = match e.parameter() {
         "mass" => format!("agents[{i}].mass"),
         "gravity" | "max_thrust" => "plant.quadrotor".to_string(),

@@ -4,12 +4,14 @@
 
 pub mod clarabel_projection;
 pub mod filtered_controller;
+pub mod filtered_quadrotor;
 pub mod safety_compare;
 pub mod safety_config;
 pub mod safety_summary;
 
 pub use clarabel_projection::{ProjectionStatus, project_with_clarabel};
 pub use filtered_controller::{FilteredController, InfeasibleEvent, SafetyStats};
+pub use filtered_quadrotor::FilteredQuadrotor;
 pub use safety_compare::SafetyRow;
 pub use safety_config::{FilterKind, SafetyConfig, SolverKind};
 pub use safety_summary::SafetySummary;
@@ -23,7 +25,43 @@ pub fn build_agent_controller(s: &Scenario, i: usize) -> Result<Box<dyn AgentCon
     let inner = build_controller(s, i)?;
     let Some(section) = &s.safety else { return Ok(inner) };
     let Some(settings) = section.resolve(s).map_err(|e| e.within("safety"))? else { return Ok(inner) };
+    if settings.quadrotor.is_some() {
+        return build_filtered_quadrotor(s, i, settings);
+    }
     let wrapped = FilteredController::new(inner, i, s.agents[i].mass, settings)
         .map_err(|e| ConfigError::new(format!("safety.{}", e.parameter()), e.to_string()))?;
     Ok(Box::new(wrapped))
+}
+
+/// P4's controller of drone `i` with the filter in its tick (`FilteredTick`).
+fn build_filtered_quadrotor(
+    s: &Scenario,
+    i: usize,
+    settings: safety_config::ResolvedSafety,
+) -> Result<Box<dyn AgentController>, ConfigError> {
+    use crate::controllers::{DELAY_CAPACITY, p4_param_error, quadrotor_airframe};
+    use crate::scenario::ControllerConfig;
+    use formation_core::control::{CascadePid, DelaySynchronization};
+    let mass = s.agents[i].mass;
+    let wrap_error =
+        |e: formation_core::ParamError| ConfigError::new(format!("safety.{}", e.parameter()), e.to_string());
+    let air = quadrotor_airframe(s, i)?;
+    match &s.controller {
+        ControllerConfig::CascadePid(c) => {
+            let ctrl = c
+                .params(i, s.agents.len(), air)
+                .and_then(CascadePid::<f64, DELAY_CAPACITY>::new)
+                .map_err(|e| p4_param_error(s, i, e))?;
+            Ok(Box::new(FilteredQuadrotor::new(ctrl, i, mass, settings).map_err(wrap_error)?))
+        }
+        ControllerConfig::DelaySynchronization(c) => {
+            let ctrl = c
+                .params(i, s.agents.len(), air)
+                .and_then(DelaySynchronization::<f64, DELAY_CAPACITY>::new)
+                .map_err(|e| p4_param_error(s, i, e))?;
+            Ok(Box::new(FilteredQuadrotor::new(ctrl, i, mass, settings).map_err(wrap_error)?))
+        }
+        // `SafetyConfig::resolve` sets `quadrotor` only for these two
+        other => Err(ConfigError::new("safety.filter", format!("no quadrotor filter for `{}`", other.name()))),
+    }
 }

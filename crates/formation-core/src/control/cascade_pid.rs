@@ -12,6 +12,7 @@ use crate::math::Vec3;
 use crate::model::thrust_vector;
 use crate::observation::Observation;
 use crate::real::Real;
+use crate::safety::{AccelerationFilter, FilteredTick, Unfiltered};
 use crate::signal::{DelayLine, delay_samples};
 
 use super::attitude_loop::{AttitudeLoop, AttitudeLoopParams};
@@ -136,35 +137,7 @@ impl<T: Real, const N: usize> Controller<T> for CascadePid<T, N> {
     type Output = CascadeCommand<T>;
 
     fn tick(&mut self, obs: &Observation<'_, T>, dt: T) -> CascadeCommand<T> {
-        if !obs.own.is_finite() || !obs.time.is_finite() {
-            return self.hover();
-        }
-        let p = self.params;
-        let r = self.reference.sample(obs.time);
-        self.reference.advance(obs.time, dt);
-        let (pos, vel) = self.measurement.push((obs.own.position, obs.own.velocity));
-        let velocity_setpoint = p.position_gain.component_mul(&(r.position - pos));
-        let v = self.velocity.update(velocity_setpoint - vel, dt);
-        let tv =
-            thrust_vector(v.output * p.gravity, r.yaw, &obs.own.attitude, p.mass, p.gravity, p.max_tilt, p.max_thrust);
-        let a = self.attitude.update(&tv.attitude, &obs.own.attitude, &obs.own.angular_rate, dt);
-        let torque = a.rate.output;
-        let cmd = CascadeCommand {
-            actuation: Actuation::ThrustTorque { thrust: tv.thrust, torque },
-            reference: r.position,
-            velocity_setpoint,
-            velocity_p: v.p,
-            velocity_i: v.i,
-            velocity_d: v.d,
-            acceleration: tv.acceleration,
-            attitude_setpoint: tv.attitude,
-            rate_setpoint: a.rate_setpoint,
-            torque,
-            thrust: tv.thrust,
-            flags: TickFlags { saturated: tv.saturated || v.saturated || a.rate.saturated, ..Default::default() },
-        };
-        self.last = Some(cmd);
-        cmd
+        self.tick_filtered(obs, dt, &mut Unfiltered)
     }
 
     fn actuation(output: &CascadeCommand<T>) -> Actuation<T> {
@@ -190,6 +163,54 @@ impl<T: Real, const N: usize> Controller<T> for CascadePid<T, N> {
         sink("attitude_setpoint", output.attitude_setpoint);
         sink("rate_setpoint", output.rate_setpoint);
         sink("torque", output.torque);
+    }
+}
+
+/// The safety filter's hook: the velocity loop's acceleration `v.output * g` goes through
+/// `filter` before `thrust_vector` and the attitude loop (docs/safety.md, "Quadrotors").
+impl<T: Real, const N: usize> FilteredTick<T> for CascadePid<T, N> {
+    fn tick_filtered<F: AccelerationFilter<T>>(
+        &mut self,
+        obs: &Observation<'_, T>,
+        dt: T,
+        filter: &mut F,
+    ) -> CascadeCommand<T> {
+        if !obs.own.is_finite() || !obs.time.is_finite() {
+            return self.hover();
+        }
+        let p = self.params;
+        let r = self.reference.sample(obs.time);
+        self.reference.advance(obs.time, dt);
+        let (pos, vel) = self.measurement.push((obs.own.position, obs.own.velocity));
+        let velocity_setpoint = p.position_gain.component_mul(&(r.position - pos));
+        let v = self.velocity.update(velocity_setpoint - vel, dt);
+        let tv = thrust_vector(
+            filter.filter(obs, v.output * p.gravity),
+            r.yaw,
+            &obs.own.attitude,
+            p.mass,
+            p.gravity,
+            p.max_tilt,
+            p.max_thrust,
+        );
+        let a = self.attitude.update(&tv.attitude, &obs.own.attitude, &obs.own.angular_rate, dt);
+        let torque = a.rate.output;
+        let cmd = CascadeCommand {
+            actuation: Actuation::ThrustTorque { thrust: tv.thrust, torque },
+            reference: r.position,
+            velocity_setpoint,
+            velocity_p: v.p,
+            velocity_i: v.i,
+            velocity_d: v.d,
+            acceleration: tv.acceleration,
+            attitude_setpoint: tv.attitude,
+            rate_setpoint: a.rate_setpoint,
+            torque,
+            thrust: tv.thrust,
+            flags: TickFlags { saturated: tv.saturated || v.saturated || a.rate.saturated, ..Default::default() },
+        };
+        self.last = Some(cmd);
+        cmd
     }
 }
 

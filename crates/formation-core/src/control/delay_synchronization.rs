@@ -17,6 +17,7 @@ use crate::message::SHARED_LEN;
 use crate::model::thrust_vector;
 use crate::observation::Observation;
 use crate::real::Real;
+use crate::safety::{AccelerationFilter, FilteredTick, Unfiltered};
 use crate::signal::{DelayLine, delay_samples};
 use crate::state::OwnState;
 
@@ -179,6 +180,52 @@ impl<T: Real, const N: usize> Controller<T> for DelaySynchronization<T, N> {
     type Output = DelaySyncCommand<T>;
 
     fn tick(&mut self, obs: &Observation<'_, T>, dt: T) -> DelaySyncCommand<T> {
+        self.tick_filtered(obs, dt, &mut Unfiltered)
+    }
+
+    fn actuation(output: &DelaySyncCommand<T>) -> Actuation<T> {
+        output.actuation
+    }
+
+    fn flags(output: &DelaySyncCommand<T>) -> TickFlags {
+        output.flags
+    }
+
+    /// The acceleration asked for beyond hover `|a|` [m/s^2].
+    fn effort(output: &DelaySyncCommand<T>) -> T {
+        output.acceleration.norm()
+    }
+
+    fn terms(output: &DelaySyncCommand<T>, sink: &mut TermSink<'_, T>) {
+        sink("reference_position", output.reference);
+        sink("delayed_error", output.delayed_error);
+        sink("sync", output.sync);
+        sink("theta", output.theta);
+        sink("theta_rate", output.theta_rate);
+        sink("feedforward", output.feedforward);
+        sink("feedback", output.feedback);
+        sink("acceleration", output.acceleration);
+        sink("attitude_setpoint", output.attitude_setpoint);
+        sink("torque", output.torque);
+    }
+
+    /// `[c_i e_i(t - tau_i), 0...]`: what the neighbours need for their `xi`.
+    fn shared(&self, _own: &OwnState<T>) -> [T; SHARED_LEN] {
+        let mut s = [T::zero(); SHARED_LEN];
+        s[..3].copy_from_slice(self.delayed_error.as_slice());
+        s
+    }
+}
+
+/// The safety filter's hook: P4's `u / m` goes through `filter` before `thrust_vector` and
+/// the attitude loop; the predictor integrates what is realised (docs/safety.md, "Quadrotors").
+impl<T: Real, const N: usize> FilteredTick<T> for DelaySynchronization<T, N> {
+    fn tick_filtered<F: AccelerationFilter<T>>(
+        &mut self,
+        obs: &Observation<'_, T>,
+        dt: T,
+        filter: &mut F,
+    ) -> DelaySyncCommand<T> {
         if !obs.own.is_finite() || !obs.time.is_finite() || !dt.is_finite() || dt <= T::zero() {
             return self.hover();
         }
@@ -246,7 +293,7 @@ impl<T: Real, const N: usize> Controller<T> for DelaySynchronization<T, N> {
                 / p.mass;
 
         let tv = thrust_vector(
-            feedforward + feedback,
+            filter.filter(obs, feedforward + feedback),
             r.yaw,
             &obs.own.attitude,
             p.mass,
@@ -277,39 +324,6 @@ impl<T: Real, const N: usize> Controller<T> for DelaySynchronization<T, N> {
         };
         self.last = Some(cmd);
         cmd
-    }
-
-    fn actuation(output: &DelaySyncCommand<T>) -> Actuation<T> {
-        output.actuation
-    }
-
-    fn flags(output: &DelaySyncCommand<T>) -> TickFlags {
-        output.flags
-    }
-
-    /// The acceleration asked for beyond hover `|a|` [m/s^2].
-    fn effort(output: &DelaySyncCommand<T>) -> T {
-        output.acceleration.norm()
-    }
-
-    fn terms(output: &DelaySyncCommand<T>, sink: &mut TermSink<'_, T>) {
-        sink("reference_position", output.reference);
-        sink("delayed_error", output.delayed_error);
-        sink("sync", output.sync);
-        sink("theta", output.theta);
-        sink("theta_rate", output.theta_rate);
-        sink("feedforward", output.feedforward);
-        sink("feedback", output.feedback);
-        sink("acceleration", output.acceleration);
-        sink("attitude_setpoint", output.attitude_setpoint);
-        sink("torque", output.torque);
-    }
-
-    /// `[c_i e_i(t - tau_i), 0...]`: what the neighbours need for their `xi`.
-    fn shared(&self, _own: &OwnState<T>) -> [T; SHARED_LEN] {
-        let mut s = [T::zero(); SHARED_LEN];
-        s[..3].copy_from_slice(self.delayed_error.as_slice());
-        s
     }
 }
 

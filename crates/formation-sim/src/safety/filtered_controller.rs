@@ -84,17 +84,6 @@ impl FilteredController {
         &self.stats
     }
 
-    /// Re-solves the QP of the last filter call with clarabel (the same barriers and polytope).
-    fn clarabel_in(&self, cmd: &mut SafetyCommand<f64>, bound: &InputPolytope<f64>) {
-        let mut rows: Vec<(Vec<f64>, f64)> =
-            self.filter.barriers().iter().map(|b| (b.normal.as_slice().to_vec(), b.bound)).collect();
-        rows.extend(bound.rows().map(|(g, c)| (g.as_slice().to_vec(), *c)));
-        let (x, status) = project_with_clarabel(cmd.nominal.as_slice(), &rows);
-        if status == ProjectionStatus::Solved && !cmd.infeasible {
-            cmd.acceleration = Vec3::new(x[0], x[1], x[2]);
-        }
-    }
-
     /// P0's fixed-wing point mass: the wind-axis command mapped to the inertial acceleration
     /// it produces, filtered inside the controller's bound mapped likewise, and mapped back
     /// (docs/safety.md, "Fixed-wing point mass").
@@ -119,7 +108,7 @@ impl FilteredController {
         };
         let mut cmd = self.filter.filter_in(observation, nominal, &bound);
         if self.settings.solver == SolverKind::Clarabel {
-            self.clarabel_in(&mut cmd, &bound);
+            clarabel_in(&self.filter, &mut cmd, &bound);
         }
         let mapped = acceleration_to_wind_axis(&airframe, &v, &cmd.acceleration).unwrap_or(center);
         // the hard bound (solver rounding; or the thrust rows when they could not be inner)
@@ -127,7 +116,7 @@ impl FilteredController {
         self.stats.filter_time_us.push(started.elapsed().as_secs_f64() * 1e6);
         self.last_lift = (force.y * force.y + force.z * force.z).sqrt();
         out.flags.saturated |= !inner;
-        self.record(observation, &cmd, nominal_force, force, out);
+        record_tick(&mut self.stats, self.agent, observation, &cmd, nominal_force, force, out);
         out.actuation = Some(Actuation::WindAxisForce(force));
         // P0's effort: the manoeuvring part beyond the trim
         out.effort = (force - center).norm();
@@ -156,55 +145,17 @@ impl FilteredController {
         let nominal = model.acceleration(&nominal_input, &v);
         let mut cmd = self.filter.filter_in(observation, nominal, &bound);
         if self.settings.solver == SolverKind::Clarabel {
-            self.clarabel_in(&mut cmd, &bound);
+            clarabel_in(&self.filter, &mut cmd, &bound);
         }
         let inputs = model.inputs(&cmd.acceleration, &v);
         self.stats.filter_time_us.push(started.elapsed().as_secs_f64() * 1e6);
         out.flags.saturated |= !inner || inputs.saturated.iter().any(|s| *s);
         // logged as inertial forces `m a`, nominal and applied, like the other plants
         let applied = model.acceleration(&inputs.input, &v);
-        self.record(observation, &cmd, nominal * self.mass, applied * self.mass, out);
+        record_tick(&mut self.stats, self.agent, observation, &cmd, nominal * self.mass, applied * self.mass, out);
         out.names.push("safety_nominal_thrust_load_bank");
         out.terms.push([nominal_input.x, nominal_input.y, nominal_input.z]);
         out.actuation = Some(Actuation::ThrustLoadBank(inputs.input));
-    }
-
-    /// The statistics and the log terms of one filtered tick.
-    fn record(
-        &mut self,
-        observation: &Observation<'_, f64>,
-        cmd: &SafetyCommand<f64>,
-        nominal_force: Vec3<f64>,
-        force: Vec3<f64>,
-        out: &mut TickRecord,
-    ) {
-        self.stats.ticks += 1;
-        self.stats.dropped += u64::from(cmd.dropped);
-        self.stats.deviation_sum += (force - nominal_force).norm();
-        if cmd.status != SafetyStatus::Nominal {
-            self.stats.modified += 1;
-        }
-        if cmd.infeasible || (cmd.status == SafetyStatus::Brake) {
-            self.stats.infeasible.push(InfeasibleEvent {
-                time: observation.time,
-                agent: self.agent,
-                fallback: if cmd.status == SafetyStatus::Slack { "slack" } else { "brake" },
-                slack: cmd.slack,
-                min_barrier: cmd.min_barrier,
-            });
-        }
-        out.flags.non_finite_input |= cmd.non_finite_input;
-        out.flags.saturated |= cmd.status == SafetyStatus::Brake;
-        out.names.push("safety_nominal_force");
-        out.terms.push([nominal_force.x, nominal_force.y, nominal_force.z]);
-        out.names.push("safety_filtered_force");
-        out.terms.push([force.x, force.y, force.z]);
-        // [active constraints (bounds included), barriers built, active barrier mask]
-        out.names.push("safety_constraints");
-        out.terms.push([f64::from(cmd.active), f64::from(cmd.barriers), cmd.active_mask as f64]);
-        // [status: 0 nominal, 1 filtered, 2 slack, 3 brake; slack [m/s^2]; smallest barrier [m]]
-        out.names.push("safety_status");
-        out.terms.push([status_code(cmd.status), cmd.slack, cmd.min_barrier.min(1e9)]);
     }
 
     /// Re-solves the QP of the last filter call with clarabel (the same barriers and box).
@@ -223,6 +174,60 @@ impl FilteredController {
             cmd.acceleration = Vec3::new(x[0], x[1], x[2]).map(|v| v.clamp(-bound, bound));
         }
     }
+}
+
+/// Re-solves the QP of `filter`'s last call with clarabel (the same barriers and polytope).
+pub(super) fn clarabel_in(
+    filter: &CbfFilter<f64, FILTER_CAPACITY>,
+    cmd: &mut SafetyCommand<f64>,
+    bound: &InputPolytope<f64>,
+) {
+    let mut rows: Vec<(Vec<f64>, f64)> =
+        filter.barriers().iter().map(|b| (b.normal.as_slice().to_vec(), b.bound)).collect();
+    rows.extend(bound.rows().map(|(g, c)| (g.as_slice().to_vec(), *c)));
+    let (x, status) = project_with_clarabel(cmd.nominal.as_slice(), &rows);
+    if status == ProjectionStatus::Solved && !cmd.infeasible {
+        cmd.acceleration = Vec3::new(x[0], x[1], x[2]);
+    }
+}
+
+/// The statistics and the log terms of one filtered tick of drone `agent`.
+pub(super) fn record_tick(
+    stats: &mut SafetyStats,
+    agent: usize,
+    observation: &Observation<'_, f64>,
+    cmd: &SafetyCommand<f64>,
+    nominal_force: Vec3<f64>,
+    force: Vec3<f64>,
+    out: &mut TickRecord,
+) {
+    stats.ticks += 1;
+    stats.dropped += u64::from(cmd.dropped);
+    stats.deviation_sum += (force - nominal_force).norm();
+    if cmd.status != SafetyStatus::Nominal {
+        stats.modified += 1;
+    }
+    if cmd.infeasible || (cmd.status == SafetyStatus::Brake) {
+        stats.infeasible.push(InfeasibleEvent {
+            time: observation.time,
+            agent,
+            fallback: if cmd.status == SafetyStatus::Slack { "slack" } else { "brake" },
+            slack: cmd.slack,
+            min_barrier: cmd.min_barrier,
+        });
+    }
+    out.flags.non_finite_input |= cmd.non_finite_input;
+    out.flags.saturated |= cmd.status == SafetyStatus::Brake;
+    out.names.push("safety_nominal_force");
+    out.terms.push([nominal_force.x, nominal_force.y, nominal_force.z]);
+    out.names.push("safety_filtered_force");
+    out.terms.push([force.x, force.y, force.z]);
+    // [active constraints (bounds included), barriers built, active barrier mask]
+    out.names.push("safety_constraints");
+    out.terms.push([f64::from(cmd.active), f64::from(cmd.barriers), cmd.active_mask as f64]);
+    // [status: 0 nominal, 1 filtered, 2 slack, 3 brake; slack [m/s^2]; smallest barrier [m]]
+    out.names.push("safety_status");
+    out.terms.push([status_code(cmd.status), cmd.slack, cmd.min_barrier.min(1e9)]);
 }
 
 fn status_code(s: SafetyStatus) -> f64 {
@@ -258,7 +263,7 @@ impl AgentController for FilteredController {
         }
         self.stats.filter_time_us.push(started.elapsed().as_secs_f64() * 1e6);
         let force = cmd.acceleration * self.mass;
-        self.record(observation, &cmd, nominal_force, force, out);
+        record_tick(&mut self.stats, self.agent, observation, &cmd, nominal_force, force, out);
         out.actuation = Some(Actuation::Force(force));
         // the effort of what is applied, in the wrapped controller's own units (the double
         // integrator has no trim, so the effort scales with the force's norm)

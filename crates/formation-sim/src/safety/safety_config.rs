@@ -1,6 +1,6 @@
 //! The `[safety]` section: the CBF safety filter around every drone's controller.
 
-use formation_core::safety::{BarrierKind, CbfFilterParams, InfeasibleFallback};
+use formation_core::safety::{BarrierKind, CbfFilterParams, InfeasibleFallback, InputPolytope};
 use serde::{Deserialize, Serialize};
 
 use formation_core::control::SaturationScope;
@@ -106,6 +106,9 @@ pub struct ResolvedSafety {
     /// on P3's fixed-wing (`[plant.fixed_wing_load_factor]`): its model and `T, n, phi` bounds
     /// (mass: the first drone's; each wrapper sets its own)
     pub thrust_load_bank: Option<ThrustLoadBankModel<f64>>,
+    /// on `[plant.quadrotor]` under P4's controllers: the inner polytope of the accelerations
+    /// the tilt and thrust limits reach (the same for every drone: thrust-to-weight is common)
+    pub quadrotor: Option<InputPolytope<f64>>,
 }
 
 /// The fixed-wing point mass's input, for filtering in inertial acceleration.
@@ -135,8 +138,11 @@ impl SafetyConfig {
             }
             _ => None,
         };
+        let quadrotor = quadrotor_bound(s)?;
         let wind_axis = match (&s.plant, &s.controller) {
-            (PlantConfig::DoubleIntegrator(_) | PlantConfig::FixedWingLoadFactor(_), _) => None,
+            (PlantConfig::DoubleIntegrator(_) | PlantConfig::FixedWingLoadFactor(_) | PlantConfig::Quadrotor(_), _) => {
+                None
+            }
             (PlantConfig::FixedWingPointMass(plant), ControllerConfig::CollisionFreeFormation(c)) => {
                 Some(WindAxisBound {
                     airframe: plant.airframe(s.agents.first().map_or(1.0, |a| a.mass)),
@@ -156,7 +162,7 @@ impl SafetyConfig {
                 return Err(ConfigError::new(
                     "filter",
                     format!(
-                        "the CBF filter acts on inertial accelerations: it supports `[plant.double_integrator]`, `[plant.fixed_wing_point_mass]` and `[plant.fixed_wing_load_factor]`, not `{}` (docs/safety.md, \"Which plants\")",
+                        "the CBF filter acts on inertial accelerations: it supports `[plant.double_integrator]`, `[plant.fixed_wing_point_mass]`, `[plant.fixed_wing_load_factor]` and `[plant.quadrotor]` (P4's controllers), not `{}` (docs/safety.md, \"Which plants\")",
                         s.plant.name()
                     ),
                 ));
@@ -175,6 +181,8 @@ impl SafetyConfig {
             Some(f) => f,
             // P3's fixed-wing: the bound is its T, n, phi limits, not a force box
             None if thrust_load_bank.is_some() => 1.0,
+            // quadrotors: the bound is the tilt and thrust polytope, not a force box
+            None if quadrotor.is_some() => 1.0,
             None => {
                 return Err(ConfigError::new(
                     "max_force",
@@ -190,6 +198,7 @@ impl SafetyConfig {
         let lightest = s.agents.iter().map(|a| a.mass).fold(f64::INFINITY, f64::min);
         let heaviest = s.agents.iter().map(|a| a.mass).fold(0.0, f64::max);
         let (neighbour, braking) = match &thrust_load_bank {
+            None if quadrotor.is_some() => quadrotor_defaults(s),
             None => (3f64.sqrt() * max_force / lightest, max_force / heaviest),
             Some(m) => {
                 // |a + g e_z| <= g n_max (normal) + T_max / m (path): a bound on any neighbour's
@@ -226,9 +235,58 @@ impl SafetyConfig {
             };
             ConfigError::new(key, e.to_string())
         })?;
-        Ok(Some(ResolvedSafety { params, max_force, solver: self.solver, wind_axis, thrust_load_bank }))
+        Ok(Some(ResolvedSafety { params, max_force, solver: self.solver, wind_axis, thrust_load_bank, quadrotor }))
     }
 }
 
 /// Constraints the simulator's filter holds: 6 input bounds, 1 slack bound, 57 barriers.
 pub const FILTER_CAPACITY: usize = 64;
+
+/// Gravity, largest tilt [rad] and specific thrust [m/s^2] of the quadrotors under P4's controllers.
+fn quadrotor_limits(s: &Scenario) -> Option<(f64, f64, f64)> {
+    let PlantConfig::Quadrotor(q) = &s.plant else { return None };
+    let tilt_deg = match &s.controller {
+        ControllerConfig::CascadePid(c) => c.max_tilt_deg,
+        ControllerConfig::DelaySynchronization(c) => c.max_tilt_deg,
+        _ => return None,
+    };
+    Some((q.gravity, tilt_deg.to_radians(), q.thrust_to_weight * q.gravity))
+}
+
+/// The quadrotor's inner polytope (docs/safety.md, "Quadrotors"), or the refusal of the
+/// quadrotor plants and controllers the filter does not serve.
+fn quadrotor_bound(s: &Scenario) -> Result<Option<InputPolytope<f64>>, ConfigError> {
+    match (&s.plant, &s.controller) {
+        (PlantConfig::Quadrotor(_), ControllerConfig::CascadePid(_) | ControllerConfig::DelaySynchronization(_)) => {
+            let (g, tilt, thrust) = quadrotor_limits(s).unwrap_or((0.0, 0.0, 0.0));
+            formation_core::safety::tilt_thrust_polytope(g, tilt, thrust).map(Some).ok_or_else(|| {
+                ConfigError::new(
+                    "filter",
+                    format!(
+                        "on `[plant.quadrotor]` the filter needs `max_tilt_deg` in (0, 90) and thrust to hold 0.2 g at full tilt (thrust-to-weight x cos(tilt) = {:.3} > 0.2)",
+                        thrust / g.max(f64::MIN_POSITIVE) * tilt.cos()
+                    ),
+                )
+            })
+        }
+        (PlantConfig::Quadrotor(_), c) => Err(ConfigError::new(
+            "filter",
+            format!(
+                "on `[plant.quadrotor]` the CBF filter acts on the desired acceleration of P4's position loop: it needs `[controller.cascade_pid]` or `[controller.delay_synchronization]`, not `{}`",
+                c.name()
+            ),
+        )),
+        (PlantConfig::QuadrotorSlungLoad(_), _) => Err(ConfigError::new(
+            "filter",
+            "`[plant.quadrotor_slung_load]` is not served by the CBF filter: P2's transport controller computes its thrust from the cable tensions and the load's dynamics, with no desired-acceleration hook for the filter (docs/safety.md)",
+        )),
+        _ => Ok(None),
+    }
+}
+
+/// Defaults on the quadrotor: a neighbour accelerates at most `T/m + g` (thrust and gravity);
+/// each drone can brake at the inradius of its polytope around hover.
+fn quadrotor_defaults(s: &Scenario) -> (f64, f64) {
+    let (g, tilt, thrust) = quadrotor_limits(s).unwrap_or((0.0, 0.0, 0.0));
+    (thrust + g, formation_core::safety::tilt_thrust_braking_acceleration(g, tilt, thrust).unwrap_or(0.0))
+}

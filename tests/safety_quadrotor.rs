@@ -1,0 +1,122 @@
+//! Issue 10, the quadrotor case: on P4's quadrotors the CBF filter acts on the cascade PID's
+//! desired acceleration, before `thrust_vector` and the attitude loop. In the shipped
+//! head-on crossing of two groups (`scenarios/safety_quadrotor_crossing.toml`) this measures
+//! what holds: the PID alone lets the drones collide; behind the filter (both barriers) the
+//! filtered acceleration stays inside the tilt/thrust polytope at every tick, and the
+//! separation at the control instants is asserted against D. The attitude loop realises the
+//! filtered acceleration only with a lag; the test measures how far the realised acceleration
+//! is from the filtered one and prints it (docs/safety.md, "Quadrotors").
+
+mod common;
+
+use formation_core::Vec3;
+use formation_core::safety::tilt_thrust_polytope;
+use formation_sim::scenario::PlantConfig;
+use formation_sim::{RunOptions, Scenario, Simulation};
+
+const D: f64 = 1.0;
+
+fn scenario(label: &str) -> Scenario {
+    common::load("safety_quadrotor_crossing").variant(label).expect("shipped variant")
+}
+
+/// What one run shows.
+struct Run {
+    closest: f64,
+    /// largest violation of the polytope by a filtered acceleration [m/s^2]
+    worst_polytope_excess: f64,
+    /// largest and mean `|a_realised - a_filtered|` over the drone-ticks [m/s^2]
+    lag_max: f64,
+    lag_mean: f64,
+    /// largest and mean distance of a drone from its slot at the end [m]
+    final_slot_error: f64,
+    infeasible: usize,
+}
+
+fn closest(sim: &Simulation, n: usize) -> f64 {
+    let mut d = f64::INFINITY;
+    for i in 0..n {
+        for j in i + 1..n {
+            d = d.min((sim.own_state(i).position - sim.own_state(j).position).norm());
+        }
+    }
+    d
+}
+
+fn term(sim: &Simulation, i: usize, name: &str) -> Option<Vec3<f64>> {
+    let r = sim.tick_record(i);
+    r.names.iter().position(|n| *n == name).map(|k| Vec3::from(r.terms[k]))
+}
+
+fn run(label: &str) -> Run {
+    let s = scenario(label);
+    let PlantConfig::Quadrotor(q) = &s.plant else { panic!("the case runs on the quadrotor") };
+    let bound = tilt_thrust_polytope(q.gravity, 35f64.to_radians(), q.thrust_to_weight * q.gravity).expect("valid");
+    let n = s.agents.len();
+    let masses: Vec<f64> = s.agents.iter().map(|a| a.mass).collect();
+    let dt = s.simulation.control_period;
+    let slots: Vec<Vec3<f64>> = s.agents.iter().map(|a| -a.initial_position() + Vec3::new(0.0, 0.0, 20.0)).collect();
+    let mut sim = Simulation::new(s, "<quad>", RunOptions::default()).expect("builds");
+    let (mut near, mut excess, mut lag_max, mut lag_sum, mut lag_n) =
+        (f64::INFINITY, f64::NEG_INFINITY, 0.0_f64, 0.0, 0);
+    while !sim.is_finished() {
+        let before: Vec<Vec3<f64>> = (0..n).map(|i| sim.own_state(i).velocity).collect();
+        sim.step().expect("steps");
+        for i in 0..n {
+            let Some(f) = term(&sim, i, "safety_filtered_force") else { continue };
+            let a = f / masses[i];
+            excess = excess.max(bound.violation(&a));
+            let realised = (sim.own_state(i).velocity - before[i]) / dt;
+            let lag = (realised - a).norm();
+            lag_max = lag_max.max(lag);
+            lag_sum += lag;
+            lag_n += 1;
+        }
+        near = near.min(closest(&sim, n));
+    }
+    let final_slot_error = (0..n).map(|i| (sim.own_state(i).position - slots[i]).norm()).fold(0.0, f64::max);
+    let summary = sim.finish().expect("finishes");
+    let infeasible = summary.safety.as_ref().map_or(0, |s| s.infeasible_events);
+    let r = Run {
+        closest: near,
+        worst_polytope_excess: excess,
+        lag_max,
+        lag_mean: if lag_n > 0 { lag_sum / lag_n as f64 } else { 0.0 },
+        final_slot_error,
+        infeasible,
+    };
+    eprintln!(
+        "{label}: closest {:.4} m, polytope excess {:.3e} m/s^2, |a_realised - a_filtered| max {:.3} mean {:.3} m/s^2, \
+         worst final slot error {:.3} m, infeasible drone-ticks {}",
+        r.closest, r.worst_polytope_excess, r.lag_max, r.lag_mean, r.final_slot_error, r.infeasible
+    );
+    r
+}
+
+#[test]
+fn the_pid_alone_lets_the_crossing_groups_collide() {
+    let r = run("pid_only");
+    assert!(r.closest < D, "the case should defeat the PID alone: closest {} m", r.closest);
+    assert!(r.final_slot_error < 1.0, "the PID alone reaches its slots: {} m off", r.final_slot_error);
+}
+
+#[test]
+fn the_filtered_acceleration_stays_in_the_tilt_and_thrust_polytope_and_keeps_d_at_the_control_instants() {
+    for label in ["cbf_braking", "cbf_exponential"] {
+        let r = run(label);
+        assert!(
+            r.worst_polytope_excess <= 1e-9,
+            "{label}: the filtered acceleration left the polytope by {}",
+            r.worst_polytope_excess
+        );
+        assert!(r.closest >= D * (1.0 - 1e-3), "{label}: closest approach {} m < D = {D} m", r.closest);
+        assert_eq!(r.infeasible, 0, "{label}");
+        // measured, not hoped for: the six drones meet symmetrically at the centre and the
+        // filter holds them there (a deadlock, no drone reaches its slot within 12 s)
+        assert!(
+            r.final_slot_error > 5.0,
+            "{label}: the crossing no longer deadlocks ({} m): update docs/safety.md",
+            r.final_slot_error
+        );
+    }
+}
