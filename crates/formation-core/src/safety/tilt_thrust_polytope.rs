@@ -28,7 +28,7 @@ pub fn tilt_thrust_polytope<T: Real>(gravity: T, max_tilt: T, max_thrust_per_mas
     }
     let min_up = gravity * cst(MIN_UPWARD_FRACTION);
     let max_up = max_thrust_per_mass * max_tilt.cos();
-    if !(max_up > min_up) {
+    if max_up <= min_up {
         return None;
     }
     let k = max_tilt.tan() / cst::<T>(2.0).sqrt();
