@@ -120,3 +120,17 @@ fn the_filtered_acceleration_stays_in_the_tilt_and_thrust_polytope_and_keeps_d_a
         );
     }
 }
+
+#[test]
+fn with_a_slower_attitude_loop_the_lag_defeats_the_braking_barrier_but_not_the_exponential_one() {
+    // measured facts (docs/safety.md, "Quadrotors"): only the attitude angle gain differs
+    // from the runs above (2 against P4's 6 1/s)
+    let braking = run("cbf_braking_slow_attitude");
+    assert!(braking.worst_polytope_excess <= 1e-9, "{}", braking.worst_polytope_excess);
+    assert!(braking.closest < D, "the braking barrier now keeps D ({} m): update docs/safety.md", braking.closest);
+    assert!(braking.infeasible > 0, "the lagging state leaves the braking barrier's safe set");
+    let exponential = run("cbf_exponential_slow_attitude");
+    assert!(exponential.closest >= D * (1.0 - 1e-3), "closest approach {} m < D = {D} m", exponential.closest);
+    assert_eq!(exponential.infeasible, 0);
+    assert!(braking.lag_mean > 0.0 && exponential.lag_mean > 0.0);
+}

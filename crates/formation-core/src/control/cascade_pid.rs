@@ -169,6 +169,7 @@ impl<T: Real, const N: usize> Controller<T> for CascadePid<T, N> {
 /// The safety filter's hook: the velocity loop's acceleration `v.output * g` goes through
 /// `filter` before `thrust_vector` and the attitude loop (docs/safety.md, "Quadrotors").
 impl<T: Real, const N: usize> FilteredTick<T> for CascadePid<T, N> {
+    #[inline(always)]
     fn tick_filtered<F: AccelerationFilter<T>>(
         &mut self,
         obs: &Observation<'_, T>,
@@ -278,6 +279,34 @@ mod tests {
         let mut c = CascadePid::<f32, 8>::new(p4_table1(hold(Vec3::new(1.3, 0.0, 0.0)), 0.25, 0.002)).unwrap();
         let cmd = c.tick(&Observation::alone(0.0, OwnState::new(Vec3::zeros(), Vec3::zeros())), 0.002);
         assert!(cmd.attitude_setpoint.y > 0.0 && cmd.torque.y > 0.0);
+    }
+
+    /// A filter that keeps only the vertical part of the desired acceleration.
+    struct Vertical;
+    impl AccelerationFilter<f64> for Vertical {
+        fn filter(&mut self, _obs: &Observation<'_, f64>, desired: Vec3<f64>) -> Vec3<f64> {
+            Vec3::new(0.0, 0.0, desired.z)
+        }
+    }
+
+    #[test]
+    fn the_filter_hook_acts_before_the_attitude_loop_and_tick_is_the_unfiltered_hook() {
+        let params = p4_table1(hold(Vec3::new(1.3, 0.0, 1.0)), 0.25, 0.002);
+        let (mut a, mut b, mut c) = (
+            CascadePid::<f64, 8>::new(params).unwrap(),
+            CascadePid::<f64, 8>::new(params).unwrap(),
+            CascadePid::<f64, 8>::new(params).unwrap(),
+        );
+        let obs = Observation::alone(0.0, OwnState::new(Vec3::zeros(), Vec3::zeros()));
+        let (plain, hooked, vertical) = (
+            a.tick(&obs, 0.002),
+            b.tick_filtered(&obs, 0.002, &mut Unfiltered),
+            c.tick_filtered(&obs, 0.002, &mut Vertical),
+        );
+        assert_eq!(plain, hooked);
+        // the position error along x tilts the plain command, not the filtered one
+        assert!(plain.attitude_setpoint.y > 0.0 && vertical.attitude_setpoint.y == 0.0);
+        assert!(vertical.acceleration.x == 0.0 && vertical.acceleration.z > 0.0);
     }
 
     #[test]
