@@ -50,15 +50,7 @@ pub trait AgentController: Send {
 impl<C: Controller<f64> + Send> AgentController for C {
     fn tick(&mut self, observation: &Observation<'_, f64>, dt: f64, out: &mut TickRecord) {
         let output = Controller::tick(self, observation, dt);
-        out.actuation = Some(C::actuation(&output));
-        out.flags = C::flags(&output);
-        out.effort = C::effort(&output);
-        out.terms.clear();
-        out.names.clear();
-        C::terms(&output, &mut |name, v| {
-            out.names.push(name);
-            out.terms.push([v.x, v.y, v.z]);
-        });
+        fill_record::<C>(&output, out);
     }
 
     fn shared(&self, own: &OwnState<f64>) -> [f64; SHARED_LEN] {
@@ -72,6 +64,19 @@ impl<C: Controller<f64> + Send> AgentController for C {
     fn bound_external(&mut self, own: &OwnState<f64>, actuation: Actuation<f64>) -> (Actuation<f64>, bool) {
         Controller::bound_external(self, own, actuation)
     }
+}
+
+/// `out` filled from one output of a core controller (its buffers reused).
+pub(crate) fn fill_record<C: Controller<f64>>(output: &C::Output, out: &mut TickRecord) {
+    out.actuation = Some(C::actuation(output));
+    out.flags = C::flags(output);
+    out.effort = C::effort(output);
+    out.terms.clear();
+    out.names.clear();
+    C::terms(output, &mut |name, v| {
+        out.names.push(name);
+        out.terms.push([v.x, v.y, v.z]);
+    });
 }
 
 /// Builds drone `i`'s controller from the scenario; parameter errors name their key.

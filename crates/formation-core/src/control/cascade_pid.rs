@@ -169,7 +169,6 @@ impl<T: Real, const N: usize> Controller<T> for CascadePid<T, N> {
 /// The safety filter's hook: the velocity loop's acceleration `v.output * g` goes through
 /// `filter` before `thrust_vector` and the attitude loop (docs/safety.md, "Quadrotors").
 impl<T: Real, const N: usize> FilteredTick<T> for CascadePid<T, N> {
-    #[inline(always)]
     fn tick_filtered<F: AccelerationFilter<T>>(
         &mut self,
         obs: &Observation<'_, T>,

@@ -220,7 +220,6 @@ impl<T: Real, const N: usize> Controller<T> for DelaySynchronization<T, N> {
 /// The safety filter's hook: P4's `u / m` goes through `filter` before `thrust_vector` and
 /// the attitude loop; the predictor integrates what is realised (docs/safety.md, "Quadrotors").
 impl<T: Real, const N: usize> FilteredTick<T> for DelaySynchronization<T, N> {
-    #[inline(always)]
     fn tick_filtered<F: AccelerationFilter<T>>(
         &mut self,
         obs: &Observation<'_, T>,

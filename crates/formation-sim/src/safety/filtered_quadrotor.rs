@@ -10,7 +10,7 @@ use formation_core::{Actuation, Controller, Observation, OwnState, SHARED_LEN, V
 
 use super::filtered_controller::{SafetyStats, clarabel_in, record_tick};
 use super::safety_config::{FILTER_CAPACITY, ResolvedSafety, SolverKind};
-use crate::controllers::{AgentController, TickRecord};
+use crate::controllers::{AgentController, TickRecord, fill_record};
 
 /// One tick's filter call, as the controller's hook sees it.
 struct CbfHook<'a> {
@@ -68,15 +68,7 @@ impl<C: FilteredTick<f64> + Send> AgentController for FilteredQuadrotor<C> {
         let mut hook = CbfHook { filter: &mut self.filter, bound: &self.bound, solver: self.solver, last: None };
         let output = self.inner.tick_filtered(observation, dt, &mut hook);
         let last = hook.last;
-        out.actuation = Some(C::actuation(&output));
-        out.flags = C::flags(&output);
-        out.effort = C::effort(&output);
-        out.terms.clear();
-        out.names.clear();
-        C::terms(&output, &mut |name, v| {
-            out.names.push(name);
-            out.terms.push([v.x, v.y, v.z]);
-        });
+        fill_record::<C>(&output, out);
         // no call when the controller refused a non-finite state (its hover command, flagged)
         if let Some((cmd, time_us)) = last {
             self.stats.filter_time_us.push(time_us);
