@@ -12,6 +12,7 @@ use crate::math::Vec3;
 use crate::model::thrust_vector;
 use crate::observation::Observation;
 use crate::real::Real;
+use crate::safety::{AccelerationFilter, FilteredTick, Unfiltered};
 use crate::signal::{DelayLine, delay_samples};
 
 use super::attitude_loop::{AttitudeLoop, AttitudeLoopParams};
@@ -136,35 +137,7 @@ impl<T: Real, const N: usize> Controller<T> for CascadePid<T, N> {
     type Output = CascadeCommand<T>;
 
     fn tick(&mut self, obs: &Observation<'_, T>, dt: T) -> CascadeCommand<T> {
-        if !obs.own.is_finite() || !obs.time.is_finite() {
-            return self.hover();
-        }
-        let p = self.params;
-        let r = self.reference.sample(obs.time);
-        self.reference.advance(obs.time, dt);
-        let (pos, vel) = self.measurement.push((obs.own.position, obs.own.velocity));
-        let velocity_setpoint = p.position_gain.component_mul(&(r.position - pos));
-        let v = self.velocity.update(velocity_setpoint - vel, dt);
-        let tv =
-            thrust_vector(v.output * p.gravity, r.yaw, &obs.own.attitude, p.mass, p.gravity, p.max_tilt, p.max_thrust);
-        let a = self.attitude.update(&tv.attitude, &obs.own.attitude, &obs.own.angular_rate, dt);
-        let torque = a.rate.output;
-        let cmd = CascadeCommand {
-            actuation: Actuation::ThrustTorque { thrust: tv.thrust, torque },
-            reference: r.position,
-            velocity_setpoint,
-            velocity_p: v.p,
-            velocity_i: v.i,
-            velocity_d: v.d,
-            acceleration: tv.acceleration,
-            attitude_setpoint: tv.attitude,
-            rate_setpoint: a.rate_setpoint,
-            torque,
-            thrust: tv.thrust,
-            flags: TickFlags { saturated: tv.saturated || v.saturated || a.rate.saturated, ..Default::default() },
-        };
-        self.last = Some(cmd);
-        cmd
+        self.tick_filtered(obs, dt, &mut Unfiltered)
     }
 
     fn actuation(output: &CascadeCommand<T>) -> Actuation<T> {
@@ -190,6 +163,54 @@ impl<T: Real, const N: usize> Controller<T> for CascadePid<T, N> {
         sink("attitude_setpoint", output.attitude_setpoint);
         sink("rate_setpoint", output.rate_setpoint);
         sink("torque", output.torque);
+    }
+}
+
+/// The safety filter's hook: the velocity loop's acceleration `v.output * g` goes through
+/// `filter` before `thrust_vector` and the attitude loop (docs/safety.md, "Quadrotors").
+impl<T: Real, const N: usize> FilteredTick<T> for CascadePid<T, N> {
+    fn tick_filtered<F: AccelerationFilter<T>>(
+        &mut self,
+        obs: &Observation<'_, T>,
+        dt: T,
+        filter: &mut F,
+    ) -> CascadeCommand<T> {
+        if !obs.own.is_finite() || !obs.time.is_finite() {
+            return self.hover();
+        }
+        let p = self.params;
+        let r = self.reference.sample(obs.time);
+        self.reference.advance(obs.time, dt);
+        let (pos, vel) = self.measurement.push((obs.own.position, obs.own.velocity));
+        let velocity_setpoint = p.position_gain.component_mul(&(r.position - pos));
+        let v = self.velocity.update(velocity_setpoint - vel, dt);
+        let tv = thrust_vector(
+            filter.filter(obs, v.output * p.gravity),
+            r.yaw,
+            &obs.own.attitude,
+            p.mass,
+            p.gravity,
+            p.max_tilt,
+            p.max_thrust,
+        );
+        let a = self.attitude.update(&tv.attitude, &obs.own.attitude, &obs.own.angular_rate, dt);
+        let torque = a.rate.output;
+        let cmd = CascadeCommand {
+            actuation: Actuation::ThrustTorque { thrust: tv.thrust, torque },
+            reference: r.position,
+            velocity_setpoint,
+            velocity_p: v.p,
+            velocity_i: v.i,
+            velocity_d: v.d,
+            acceleration: tv.acceleration,
+            attitude_setpoint: tv.attitude,
+            rate_setpoint: a.rate_setpoint,
+            torque,
+            thrust: tv.thrust,
+            flags: TickFlags { saturated: tv.saturated || v.saturated || a.rate.saturated, ..Default::default() },
+        };
+        self.last = Some(cmd);
+        cmd
     }
 }
 
@@ -257,6 +278,34 @@ mod tests {
         let mut c = CascadePid::<f32, 8>::new(p4_table1(hold(Vec3::new(1.3, 0.0, 0.0)), 0.25, 0.002)).unwrap();
         let cmd = c.tick(&Observation::alone(0.0, OwnState::new(Vec3::zeros(), Vec3::zeros())), 0.002);
         assert!(cmd.attitude_setpoint.y > 0.0 && cmd.torque.y > 0.0);
+    }
+
+    /// A filter that keeps only the vertical part of the desired acceleration.
+    struct Vertical;
+    impl AccelerationFilter<f64> for Vertical {
+        fn filter(&mut self, _obs: &Observation<'_, f64>, desired: Vec3<f64>) -> Vec3<f64> {
+            Vec3::new(0.0, 0.0, desired.z)
+        }
+    }
+
+    #[test]
+    fn the_filter_hook_acts_before_the_attitude_loop_and_tick_is_the_unfiltered_hook() {
+        let params = p4_table1(hold(Vec3::new(1.3, 0.0, 1.0)), 0.25, 0.002);
+        let (mut a, mut b, mut c) = (
+            CascadePid::<f64, 8>::new(params).unwrap(),
+            CascadePid::<f64, 8>::new(params).unwrap(),
+            CascadePid::<f64, 8>::new(params).unwrap(),
+        );
+        let obs = Observation::alone(0.0, OwnState::new(Vec3::zeros(), Vec3::zeros()));
+        let (plain, hooked, vertical) = (
+            a.tick(&obs, 0.002),
+            b.tick_filtered(&obs, 0.002, &mut Unfiltered),
+            c.tick_filtered(&obs, 0.002, &mut Vertical),
+        );
+        assert_eq!(plain, hooked);
+        // the position error along x tilts the plain command, not the filtered one
+        assert!(plain.attitude_setpoint.y > 0.0 && vertical.attitude_setpoint.y == 0.0);
+        assert!(vertical.acceleration.x == 0.0 && vertical.acceleration.z > 0.0);
     }
 
     #[test]
