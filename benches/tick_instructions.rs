@@ -141,22 +141,24 @@ obstacle_tick_benches! {
     (p3_target_fencing_obstacles_16_f32, p3_target_fencing_obstacles_16_f64): TargetFencing => p3_target_fencing, 16, p3_target_fencing_16,
 }
 
-fn eso_setup<T: Real>() -> (Eso<T>, Vec3<T>, Vec3<T>) {
+/// The observer is leaked and ticked in place, so that its move into the bench function
+/// (a copy whose code changes with the inlining around it) is not counted.
+fn eso_setup<T: Real>() -> (&'static mut Eso<T>, Vec3<T>, Vec3<T>) {
     let own = support::own_state::<T>();
     let mut eso = Eso::new(EsoParams::<T>::default(), c(205.0)).unwrap_or_else(|e| panic!("{e}"));
     eso.reset(own.position, own.velocity, Vec3::zeros());
-    (eso, own.position, Vec3::new(c(0.1), c(-0.05), c(0.02)))
+    (Box::leak(Box::new(eso)), own.position, Vec3::new(c(0.1), c(-0.05), c(0.02)))
 }
 
 #[library_benchmark]
 #[bench::f32(setup = eso_setup::<f32>)]
-fn eso_update_f32((mut eso, p, f): (Eso<f32>, Vec3<f32>, Vec3<f32>)) {
+fn eso_update_f32((eso, p, f): (&'static mut Eso<f32>, Vec3<f32>, Vec3<f32>)) {
     black_box(eso.update(&p, &f, c(DT)));
 }
 
 #[library_benchmark]
 #[bench::f64(setup = eso_setup::<f64>)]
-fn eso_update_f64((mut eso, p, f): (Eso<f64>, Vec3<f64>, Vec3<f64>)) {
+fn eso_update_f64((eso, p, f): (&'static mut Eso<f64>, Vec3<f64>, Vec3<f64>)) {
     black_box(eso.update(&p, &f, c(DT)));
 }
 
@@ -177,14 +179,15 @@ fn barrier_gradient_f64((barrier, p_ij): (BarrierPotential<f64>, Vec3<f64>)) {
     black_box(barrier.gradient(&p_ij));
 }
 
-fn saturation_setup<T: Real>() -> (AntiWindup<T>, Vec3<T>, Vec3<T>) {
+/// Leaked and updated in place, as the observer above.
+fn saturation_setup<T: Real>() -> (&'static mut AntiWindup<T>, Vec3<T>, Vec3<T>) {
     let aw = AntiWindup::new(AntiWindupParams::<T>::default()).unwrap_or_else(|e| panic!("{e}"));
-    (aw, Vec3::new(c(60.0), c(-30.0), c(10.0)), support::own_state::<T>().velocity)
+    (Box::leak(Box::new(aw)), Vec3::new(c(60.0), c(-30.0), c(10.0)), support::own_state::<T>().velocity)
 }
 
 #[library_benchmark]
 #[bench::f32(setup = saturation_setup::<f32>)]
-fn saturation_anti_windup_f32((mut aw, u, v): (AntiWindup<f32>, Vec3<f32>, Vec3<f32>)) {
+fn saturation_anti_windup_f32((aw, u, v): (&'static mut AntiWindup<f32>, Vec3<f32>, Vec3<f32>)) {
     let s = saturate_norm(u, 50.0);
     black_box(aw.update(&v, &s.deficiency, c(DT)));
     black_box(aw.compensation());
@@ -192,7 +195,7 @@ fn saturation_anti_windup_f32((mut aw, u, v): (AntiWindup<f32>, Vec3<f32>, Vec3<
 
 #[library_benchmark]
 #[bench::f64(setup = saturation_setup::<f64>)]
-fn saturation_anti_windup_f64((mut aw, u, v): (AntiWindup<f64>, Vec3<f64>, Vec3<f64>)) {
+fn saturation_anti_windup_f64((aw, u, v): (&'static mut AntiWindup<f64>, Vec3<f64>, Vec3<f64>)) {
     let s = saturate_norm(u, 50.0);
     black_box(aw.update(&v, &s.deficiency, c(DT)));
     black_box(aw.compensation());
