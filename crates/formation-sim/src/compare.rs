@@ -241,6 +241,19 @@ fn run_row(
     Ok(row)
 }
 
+/// A fixed-width terminal table: right-aligned columns two spaces apart, the header first.
+pub(crate) fn text_table<const K: usize>(header: &[&str; K], cells: &[[String; K]]) -> String {
+    let widths: Vec<usize> =
+        (0..K).map(|k| cells.iter().map(|c| c[k].len()).chain([header[k].len()]).max().unwrap_or(0)).collect();
+    let line =
+        |c: &[String]| c.iter().zip(&widths).map(|(s, w)| format!("{s:>w$}")).collect::<Vec<_>>().join("  ") + "\n";
+    let mut out = line(&header.map(String::from));
+    for c in cells {
+        out.push_str(&line(c));
+    }
+    out
+}
+
 const HEADER: [&str; 10] = [
     "controller",
     "kind",
@@ -328,16 +341,6 @@ impl Comparison {
 
     /// A fixed-width table for the terminal.
     pub fn to_text(&self) -> String {
-        let cells = self.cells();
-        let widths: Vec<usize> = (0..HEADER.len())
-            .map(|k| cells.iter().map(|c| c[k].len()).chain([HEADER[k].len()]).max().unwrap_or(0))
-            .collect();
-        let line =
-            |c: &[String]| c.iter().zip(&widths).map(|(s, w)| format!("{s:>w$}")).collect::<Vec<_>>().join("  ") + "\n";
-        let mut out = line(&HEADER.map(String::from));
-        for c in &cells {
-            out.push_str(&line(c));
-        }
-        out
+        text_table(&HEADER, &self.cells())
     }
 }

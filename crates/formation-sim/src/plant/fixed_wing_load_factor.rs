@@ -11,7 +11,7 @@ use formation_core::model::ThrustLoadBankModel;
 use formation_core::{Actuation, OwnState, Vec3};
 
 use super::AgentModel;
-use super::swarm::{point_mass_derivative, point_mass_state};
+use super::swarm::{fixed_wing_own_state, point_mass_derivative, point_mass_state};
 
 /// One P3 aircraft.
 #[derive(Clone, Debug, PartialEq)]
@@ -59,16 +59,7 @@ impl AgentModel for FixedWingLoadFactor {
     }
 
     fn own_state(&self, x: &[f64]) -> OwnState<f64> {
-        let v = Vec3::new(x[3], x[4], x[5]);
-        let speed = v.norm();
-        let heading = v.y.atan2(v.x);
-        let path = if speed > 0.0 { (v.z / speed).clamp(-1.0, 1.0).asin() } else { 0.0 };
-        OwnState {
-            position: Vec3::new(x[0], x[1], x[2]),
-            velocity: v,
-            attitude: Vec3::new(0.0, path, heading),
-            angular_rate: Vec3::zeros(),
-        }
+        fixed_wing_own_state(x)
     }
 
     fn unknown_force(&self, _x: &[f64], _input: &Actuation<f64>, force: Vec3<f64>, _wind: Vec3<f64>) -> Vec3<f64> {

@@ -186,6 +186,21 @@ pub fn point_mass_state(position: &Vec3<f64>, velocity: &Vec3<f64>) -> Vec<f64> 
     vec![position.x, position.y, position.z, velocity.x, velocity.y, velocity.z]
 }
 
+/// What a fixed-wing point mass `x = [p, v]` reports of itself: attitude `(0, gamma, chi)`
+/// with the path angle `gamma = asin(v_z/|v|)` and heading `chi = atan2(v_y, v_x)` (P0, P3).
+pub fn fixed_wing_own_state(x: &[f64]) -> OwnState<f64> {
+    let v = Vec3::new(x[3], x[4], x[5]);
+    let speed = v.norm();
+    let heading = v.y.atan2(v.x);
+    let path = if speed > 0.0 { (v.z / speed).clamp(-1.0, 1.0).asin() } else { 0.0 };
+    OwnState {
+        position: Vec3::new(x[0], x[1], x[2]),
+        velocity: v,
+        attitude: Vec3::new(0.0, path, heading),
+        angular_rate: Vec3::zeros(),
+    }
+}
+
 /// `d[p, v]/dt = [v, a]` for the point-mass state `x = [p, v]`.
 pub fn point_mass_derivative(x: &[f64], acceleration: &Vec3<f64>, dx: &mut [f64]) {
     dx[..3].copy_from_slice(&x[3..6]);

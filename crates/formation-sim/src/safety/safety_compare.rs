@@ -104,15 +104,6 @@ impl Comparison {
         if cells.is_empty() {
             return None;
         }
-        let widths: Vec<usize> = (0..HEADER.len())
-            .map(|k| cells.iter().map(|c| c[k].len()).chain([HEADER[k].len()]).max().unwrap_or(0))
-            .collect();
-        let line =
-            |c: &[String]| c.iter().zip(&widths).map(|(s, w)| format!("{s:>w$}")).collect::<Vec<_>>().join("  ") + "\n";
-        let mut out = line(&HEADER.map(String::from));
-        for c in &cells {
-            out.push_str(&line(c));
-        }
-        Some(out)
+        Some(crate::compare::text_table(&HEADER, &cells))
     }
 }
