@@ -52,6 +52,21 @@ pub trait Plant: Send + Sync {
     fn unknown_force<E: Environment>(&self, t: f64, x: &[f64], i: usize, input: &Actuation<f64>, env: &E) -> Vec3<f64>;
     /// Checks that the state is inside the model's valid envelope.
     fn check(&self, x: &[f64]) -> Result<(), PlantFault>;
+    /// One classic RK4 step of `h` from `t` for every agent on its own, in one pass,
+    /// where no agent's derivative reads another's state (the agents do not couple): the
+    /// numbers of [`crate::integrate::Rk4`]'s four swarm-wide stages, bit for bit. `false`,
+    /// with `x` untouched, where the plant couples its agents (the slung load): the
+    /// integrator then takes the swarm-wide stages.
+    fn rk4_step_per_agent<E: Environment>(
+        &self,
+        _t: f64,
+        _x: &mut [f64],
+        _inputs: &[Actuation<f64>],
+        _env: &E,
+        _h: f64,
+    ) -> bool {
+        false
+    }
     /// Short name for logs.
     fn name(&self) -> &'static str;
     /// Which actuator limits act on drone `i` now (plants with Table-1-style limits only).

@@ -9,7 +9,7 @@ use rayon::prelude::*;
 
 use super::config::NetworkConfig;
 use super::delay::RealisedDelay;
-use super::history::{Read, SenderHistory};
+use super::history::{BroadcastHistory, Read};
 use super::link::Link;
 use crate::ConfigError;
 
@@ -34,8 +34,8 @@ pub struct Network {
     period: f64,
     /// loss probability per message per link
     loss: f64,
-    /// one history per agent, shared by its outgoing links
-    senders: Vec<SenderHistory>,
+    /// every agent's history, shared by its outgoing links
+    senders: BroadcastHistory,
     /// every link, sorted by receiver then sender
     links: Vec<Link>,
     /// the distinct delays: one per link for `Random` profiles (their realisation depends
@@ -130,8 +130,7 @@ impl Network {
         // a power of two (at least the 64 of one delivery bit word): slots are masks, not divisions
         let capacity = (slots as usize).next_power_of_two().max(64);
         let period = config.message_period;
-        let senders =
-            initial.iter().enumerate().map(|(j, m)| SenderHistory::new(j as u16, capacity, period, m)).collect();
+        let senders = BroadcastHistory::new(capacity, period, initial);
         let mut in_offsets = vec![0usize; n_agents + 1];
         for (e, _) in &links {
             in_offsets[e.to + 1] += 1;
@@ -203,19 +202,11 @@ impl Network {
         self.next_broadcast = ((t / self.period + 1e-6).floor() as u64).saturating_add(1);
         self.broadcasts += 1;
         self.last_broadcast = t;
-        let push = |(j, sender): (usize, &mut SenderHistory)| {
-            sender.fresh = messages.get(j).is_some_and(|m| sender.push(t, m));
-        };
-        let parallel = self.senders.len() >= PARALLEL_MIN_AGENTS;
-        if parallel {
-            self.senders.par_iter_mut().enumerate().with_min_len(PER_TASK).for_each(push);
-        } else {
-            self.senders.iter_mut().enumerate().for_each(push);
-        }
+        let parallel = self.senders.senders() >= PARALLEL_MIN_AGENTS;
+        self.senders.push_all(t, messages, parallel);
         let (senders, loss) = (&self.senders, self.loss);
         let transmit = |link: &mut Link| {
-            let sender = &senders[link.from];
-            if let (true, Some(seq)) = (sender.fresh, sender.last_seq()) {
+            if let (true, Some(seq)) = (senders.fresh(link.from), senders.last_seq(link.from)) {
                 link.transmit(seq, loss);
             }
         };
@@ -240,7 +231,7 @@ impl Network {
         for (link, &k) in self.links[range.clone()].iter().zip(&self.delay_of[range]) {
             let delay = if cached { self.delay_now[k as usize] } else { link.delay.at(t) };
             let delay = if delay.is_finite() && delay > 0.0 { delay } else { 0.0 };
-            let message = match self.senders[link.from].read(t - delay, link) {
+            let message = match self.senders.read(link.from, t - delay, link) {
                 Read::Sample(m) => {
                     max_age = max_age.max(t - m.stamp);
                     m

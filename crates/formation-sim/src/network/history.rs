@@ -1,24 +1,51 @@
-//! A sender's bounded broadcast history and the delayed read `x_j(t - T_ij(t))`.
+//! Every sender's bounded broadcast history and the delayed read `x_j(t - T_ij(t))`.
+//!
+//! The histories are stored **time-major within blocks of senders**: the senders are cut
+//! into blocks of up to 256 consecutive indices, and within a block the broadcasts of
+//! one slot (one instant, when all senders broadcast together) lie side by side. A
+//! broadcast instant then writes one contiguous row per block, and the delayed reads of
+//! neighbouring receivers (which hear neighbouring senders at about the same `t - T`) fall
+//! in the same rows, instead of striding one whole history (64 messages, 8.7 kB) per
+//! sender. Each block is written by one task, so the pushes run in parallel without
+//! sharing. Every sender keeps its own sequence numbers: the layout changes where a
+//! broadcast is stored, never which one a read finds.
 
 use formation_core::{Message, SHARED_LEN};
+use rayon::prelude::*;
 
 use super::link::Link;
 
-/// The last `capacity` broadcasts of one agent in a ring buffer (never grows), shared by
-/// all its outgoing links; before its first broadcast it reads as its initial message.
+/// Most senders per block (a power of two): a block's row of one slot is 256 messages, 34 kB.
+const MAX_BLOCK: usize = 256;
+
+/// What one sender keeps beside its slots.
 #[derive(Debug, Clone)]
-pub(crate) struct SenderHistory {
-    /// broadcast times [s], strictly increasing in sequence order (slot `seq % capacity`)
-    times: Vec<f64>,
-    /// the broadcasts, same slots
-    messages: Vec<Message<f64>>,
+struct SenderHead {
     /// sequence number of the next broadcast (= broadcasts so far)
     next_seq: u64,
     /// the initial function of the delay system: what this agent "broadcast" before t = 0
     initial: Message<f64>,
     /// whether this agent broadcast at the last broadcast instant
-    pub(crate) fresh: bool,
-    /// `1 / message_period` [1/s]: first guess of where a time lies in the history
+    fresh: bool,
+}
+
+/// The last `capacity` broadcasts of every agent in ring buffers (never grow), each shared
+/// by all the agent's outgoing links; before its first broadcast an agent reads as its
+/// initial message.
+#[derive(Debug, Clone)]
+pub(crate) struct BroadcastHistory {
+    /// slots per sender (a power of two)
+    capacity: usize,
+    /// senders per block (a power of two, at most [`MAX_BLOCK`])
+    block: usize,
+    /// broadcast times [s], per sender strictly increasing in sequence order; sender `j`'s
+    /// slot `k` is at [`BroadcastHistory::index`]`(j, k)`
+    times: Vec<f64>,
+    /// the broadcasts, same places
+    messages: Vec<Message<f64>>,
+    /// one per sender
+    heads: Vec<SenderHead>,
+    /// `1 / message_period` [1/s]: first guess of where a time lies in a history
     rate: f64,
 }
 
@@ -31,55 +58,158 @@ pub(crate) enum Read {
     Initial(Message<f64>),
 }
 
-impl SenderHistory {
-    /// An empty history of `capacity` slots (a power of two) for agent `sender`, broadcasting about every
-    /// `period` seconds, reading `initial` until it broadcasts.
-    pub(crate) fn new(sender: u16, capacity: usize, period: f64, initial: &Message<f64>) -> Self {
+impl BroadcastHistory {
+    /// Empty histories of `capacity` slots (a power of two) for the agents whose initial
+    /// messages are `initial` (agent `j` = `initial[j]`, renamed sender `j`), broadcasting
+    /// about every `period` seconds.
+    pub(crate) fn new(capacity: usize, period: f64, initial: &[Message<f64>]) -> Self {
         debug_assert!(capacity.is_power_of_two());
-        let initial = Message { sender, stamp: f64::NEG_INFINITY, ..*initial };
-        Self {
-            times: vec![f64::NEG_INFINITY; capacity],
-            messages: vec![initial; capacity],
-            next_seq: 0,
-            initial,
-            fresh: false,
-            rate: 1.0 / period,
+        let block = initial.len().next_power_of_two().min(MAX_BLOCK);
+        let heads: Vec<SenderHead> = initial
+            .iter()
+            .enumerate()
+            .map(|(j, m)| SenderHead {
+                next_seq: 0,
+                initial: Message { sender: j as u16, stamp: f64::NEG_INFINITY, ..*m },
+                fresh: false,
+            })
+            .collect();
+        let blocks = initial.len().div_ceil(block);
+        let mut messages = Vec::with_capacity(blocks * block * capacity);
+        for b in 0..blocks {
+            for _slot in 0..capacity {
+                for c in 0..block {
+                    // the padding of the last block is never read
+                    let head = heads.get(b * block + c).unwrap_or(&heads[0]);
+                    messages.push(head.initial);
+                }
+            }
+        }
+        Self { capacity, block, times: vec![f64::NEG_INFINITY; messages.len()], messages, heads, rate: 1.0 / period }
+    }
+
+    /// Number of senders.
+    pub(crate) fn senders(&self) -> usize {
+        self.heads.len()
+    }
+
+    /// Where sender `j`'s slot `k` is stored: its block, then the slot's row, then its column.
+    #[inline]
+    fn index(&self, j: usize, k: usize) -> usize {
+        let (b, c) = (j / self.block, j % self.block);
+        (b * self.capacity + k) * self.block + c
+    }
+
+    /// Every agent `j` broadcasts `messages[j]` at `t` (overwriting its oldest slot); an
+    /// agent without a message, or whose `t` is not finite or not after its previous
+    /// broadcast, does not (its `fresh` is false). In parallel, one task per block, when asked.
+    pub(crate) fn push_all(&mut self, t: f64, messages: &[Message<f64>], parallel: bool) {
+        let (block, capacity) = (self.block, self.capacity);
+        let rows = block * capacity;
+        let push = |(b, ((heads, times), slots)): (usize, ((&mut [SenderHead], &mut [f64]), &mut [Message<f64>]))| {
+            for (c, head) in heads.iter_mut().enumerate() {
+                let mut column = ColumnMut { times: &mut times[c..], messages: &mut slots[c..], block, head, capacity };
+                column.head.fresh = messages.get(b * block + c).is_some_and(|m| column.push(t, m));
+            }
+        };
+        let blocks = self.heads.chunks_mut(block).zip(self.times.chunks_mut(rows)).zip(self.messages.chunks_mut(rows));
+        if parallel {
+            let blocks = self
+                .heads
+                .par_chunks_mut(block)
+                .zip(self.times.par_chunks_mut(rows))
+                .zip(self.messages.par_chunks_mut(rows));
+            blocks.enumerate().for_each(push);
+        } else {
+            blocks.enumerate().for_each(push);
         }
     }
 
-    fn capacity(&self) -> u64 {
-        self.times.len() as u64
+    /// Whether agent `j` broadcast at the last broadcast instant.
+    pub(crate) fn fresh(&self, j: usize) -> bool {
+        self.heads.get(j).is_some_and(|h| h.fresh)
     }
 
-    fn len(&self) -> u64 {
-        self.next_seq.min(self.capacity())
+    /// Sequence number of agent `j`'s latest broadcast.
+    pub(crate) fn last_seq(&self, j: usize) -> Option<u64> {
+        self.heads.get(j)?.next_seq.checked_sub(1)
     }
 
-    fn oldest(&self) -> u64 {
-        self.next_seq - self.len()
+    /// Sender `j`'s history, for reading.
+    fn column(&self, j: usize) -> Column<'_> {
+        let start = self.index(j, 0);
+        let end = self.index(j, self.capacity - 1) + 1;
+        Column {
+            times: &self.times[start..end],
+            messages: &self.messages[start..end],
+            block: self.block,
+            head: &self.heads[j],
+            capacity: self.capacity as u64,
+            rate: self.rate,
+        }
     }
 
-    fn slot(&self, seq: u64) -> usize {
-        (seq & (self.capacity() - 1)) as usize
+    /// What the receiver of `link` knows of sender `j`'s broadcast at time `tau`: linear
+    /// interpolation between the delivered broadcasts bracketing `tau`; the latest delivered
+    /// one held if the broadcast right after `tau` was lost or not yet made.
+    /// P0 eq. (control law): `v_j(t - T_ij(t))`.
+    pub(crate) fn read(&self, j: usize, tau: f64, link: &Link) -> Read {
+        self.column(j).read(tau, link)
     }
+}
 
-    /// Sequence number of the latest broadcast.
-    pub(crate) fn last_seq(&self) -> Option<u64> {
-        self.next_seq.checked_sub(1)
-    }
+/// One sender's slots for writing: slot `k` at `k * block` of `times` and `messages`.
+struct ColumnMut<'a> {
+    times: &'a mut [f64],
+    messages: &'a mut [Message<f64>],
+    block: usize,
+    head: &'a mut SenderHead,
+    capacity: usize,
+}
 
+impl ColumnMut<'_> {
     /// Records the broadcast `message` at time `t` (overwriting the oldest); refuses (false)
     /// a time that is not finite or not after the previous broadcast.
-    pub(crate) fn push(&mut self, t: f64, message: &Message<f64>) -> bool {
-        let after_last = self.last_seq().is_none_or(|s| t > self.times[self.slot(s)]);
+    fn push(&mut self, t: f64, message: &Message<f64>) -> bool {
+        let mask = self.capacity as u64 - 1;
+        let after_last =
+            self.head.next_seq.checked_sub(1).is_none_or(|s| t > self.times[(s & mask) as usize * self.block]);
         if !t.is_finite() || !after_last {
             return false;
         }
-        let k = self.slot(self.next_seq);
+        let k = (self.head.next_seq & mask) as usize * self.block;
         self.times[k] = t;
-        self.messages[k] = Message { sender: self.initial.sender, stamp: t, ..*message };
-        self.next_seq += 1;
+        self.messages[k] = Message { sender: self.head.initial.sender, stamp: t, ..*message };
+        self.head.next_seq += 1;
         true
+    }
+}
+
+/// One sender's slots for reading: slot `k` at `k * block` of `times` and `messages`.
+struct Column<'a> {
+    times: &'a [f64],
+    messages: &'a [Message<f64>],
+    block: usize,
+    head: &'a SenderHead,
+    capacity: u64,
+    rate: f64,
+}
+
+impl Column<'_> {
+    fn len(&self) -> u64 {
+        self.head.next_seq.min(self.capacity)
+    }
+
+    fn oldest(&self) -> u64 {
+        self.head.next_seq - self.len()
+    }
+
+    fn slot(&self, seq: u64) -> usize {
+        (seq & (self.capacity - 1)) as usize
+    }
+
+    fn message(&self, seq: u64) -> &Message<f64> {
+        &self.messages[self.slot(seq) * self.block]
     }
 
     /// Time of the `m`-th kept broadcast (0 = the oldest), `m < len`, from the oldest's slot
@@ -87,8 +217,8 @@ impl SenderHistory {
     #[inline]
     fn time_at(&self, base: usize, m: u64) -> f64 {
         let k = base + m as usize;
-        let capacity = self.times.len();
-        self.times[if k >= capacity { k - capacity } else { k }]
+        let capacity = self.capacity as usize;
+        self.times[if k >= capacity { k - capacity } else { k } * self.block]
     }
 
     /// Number of kept broadcasts with time `<= tau`. The broadcasts come about every
@@ -126,30 +256,27 @@ impl SenderHistory {
         lo
     }
 
-    /// What the receiver of `link` knows of this sender's broadcast at time `tau`: linear
-    /// interpolation between the delivered broadcasts bracketing `tau`; the latest delivered
-    /// one held if the broadcast right after `tau` was lost or not yet made.
-    /// P0 eq. (control law): `v_j(t - T_ij(t))`.
-    pub(crate) fn read(&self, tau: f64, link: &Link) -> Read {
+    /// See [`BroadcastHistory::read`].
+    fn read(&self, tau: f64, link: &Link) -> Read {
         let oldest = self.oldest();
         let mut count = self.count_at_or_before(tau);
         if count == 0 {
             if oldest == 0 {
-                return Read::Initial(self.initial);
+                return Read::Initial(self.head.initial);
             }
             // older than the history (only with a delay beyond `history`): the oldest kept
             count = 1;
         }
         let at = oldest + count - 1;
         let Some(a) = link.latest_delivered(at, oldest) else {
-            return Read::Initial(self.initial);
+            return Read::Initial(self.head.initial);
         };
-        let ma = &self.messages[self.slot(a)];
+        let ma = self.message(a);
         let b = at + 1;
-        if b >= self.next_seq || !link.is_delivered(b) {
+        if b >= self.head.next_seq || !link.is_delivered(b) {
             return Read::Sample(*ma);
         }
-        let mb = &self.messages[self.slot(b)];
+        let mb = self.message(b);
         let (ta, tb) = (ma.stamp, mb.stamp);
         let s = ((tau - ta) / (tb - ta)).clamp(0.0, 1.0);
         if !s.is_finite() {
@@ -179,6 +306,7 @@ mod tests {
     use super::*;
     use crate::network::DelayProfile;
     use crate::network::delay::RealisedDelay;
+    use crate::rng::Rng;
     use formation_core::Vec3;
 
     fn message(t: f64) -> Message<f64> {
@@ -199,51 +327,148 @@ mod tests {
 
     #[test]
     fn history_never_grows_and_keeps_the_latest() {
-        let mut h = SenderHistory::new(0, 64, 1.0, &message(0.0));
+        let mut h = BroadcastHistory::new(64, 1.0, &[message(0.0)]);
         let mut l = link(64);
         for k in 0..1000 {
-            assert!(h.push(k as f64, &message(k as f64)));
+            h.push_all(k as f64, &[message(k as f64)], false);
+            assert!(h.fresh(0));
             l.transmit(k, 0.0);
         }
         assert_eq!((h.times.len(), h.messages.len()), (64, 64));
         assert_eq!(h.times.capacity(), 64);
-        assert_eq!(h.read(998.5, &l), Read::Sample(interpolate(&message(998.0), &message(999.0), 0.5)));
+        assert_eq!(h.read(0, 998.5, &l), Read::Sample(interpolate(&message(998.0), &message(999.0), 0.5)));
         // older than what is kept: the oldest kept broadcast, never a panic
-        assert_eq!(h.read(3.0, &l), Read::Sample(message(936.0)));
+        assert_eq!(h.read(0, 3.0, &l), Read::Sample(message(936.0)));
     }
 
     #[test]
     fn the_guessed_count_is_the_counted_one_on_any_schedule() {
         // broadcasts every 0.01 s but for gaps and jitter (a control period that does not
         // divide the message period), over a wrap-around of the 64 slots
-        let mut h = SenderHistory::new(0, 64, 0.01, &message(0.0));
+        let mut h = BroadcastHistory::new(64, 0.01, &[message(0.0)]);
         let mut t = 0.0;
         for k in 0..150u64 {
             t += if k % 17 == 0 { 0.037 } else { 0.01 + 0.003 * (k % 3) as f64 };
-            assert!(h.push(t, &message(t)));
+            h.push_all(t, &[message(t)], false);
+            assert!(h.fresh(0));
         }
-        let times: Vec<f64> = (h.oldest()..h.next_seq).map(|s| h.times[h.slot(s)]).collect();
+        let column = h.column(0);
+        let times: Vec<f64> = (column.oldest()..column.head.next_seq).map(|s| h.times[column.slot(s)]).collect();
         let (first, last) = (times[0], times[times.len() - 1]);
         for q in 0..2000 {
             let tau = first - 0.05 + (last - first + 0.1) * q as f64 / 1999.0;
             let counted = times.iter().filter(|&&x| x <= tau).count() as u64;
-            assert_eq!(h.count_at_or_before(tau), counted, "tau = {tau}");
+            assert_eq!(column.count_at_or_before(tau), counted, "tau = {tau}");
         }
         for &x in &times {
             let at = times.iter().filter(|&&y| y <= x).count() as u64;
-            assert_eq!(h.count_at_or_before(x), at);
+            assert_eq!(column.count_at_or_before(x), at);
         }
-        assert_eq!(h.count_at_or_before(f64::NAN), 0);
-        assert_eq!(h.count_at_or_before(f64::INFINITY), 64);
+        assert_eq!(column.count_at_or_before(f64::NAN), 0);
+        assert_eq!(column.count_at_or_before(f64::INFINITY), 64);
     }
 
     #[test]
     fn refuses_times_that_do_not_increase() {
-        let mut h = SenderHistory::new(0, 64, 1.0, &message(0.0));
-        assert!(h.push(1.0, &message(1.0)));
-        assert!(!h.push(1.0, &message(1.0)));
-        assert!(!h.push(0.5, &message(0.5)));
-        assert!(!h.push(f64::NAN, &message(0.5)));
-        assert_eq!(h.last_seq(), Some(0));
+        let mut h = BroadcastHistory::new(64, 1.0, &[message(0.0)]);
+        h.push_all(1.0, &[message(1.0)], false);
+        assert!(h.fresh(0));
+        for t in [1.0, 0.5, f64::NAN] {
+            h.push_all(t, &[message(0.5)], false);
+            assert!(!h.fresh(0));
+        }
+        assert_eq!(h.last_seq(0), Some(0));
+        // a missing message is no broadcast
+        h.push_all(2.0, &[], false);
+        assert!(!h.fresh(0) && h.last_seq(0) == Some(0));
+    }
+
+    /// The delayed read restated without a ring, a guess or bit words: every broadcast a
+    /// sender made (`sent`, in order) and whether the link delivered it; the last
+    /// `capacity` are kept.
+    fn naive_read(
+        sent: &[Message<f64>],
+        delivered: &[bool],
+        initial: &Message<f64>,
+        capacity: usize,
+        tau: f64,
+    ) -> Read {
+        let oldest = sent.len().saturating_sub(capacity);
+        let kept = &sent[oldest..];
+        let mut count = kept.iter().filter(|m| m.stamp <= tau).count();
+        if count == 0 {
+            if oldest == 0 {
+                return Read::Initial(*initial);
+            }
+            count = 1;
+        }
+        let at = oldest + count - 1;
+        let Some(a) = (oldest..=at).rev().find(|&s| delivered[s]) else {
+            return Read::Initial(*initial);
+        };
+        let b = at + 1;
+        if b >= sent.len() || !delivered[b] {
+            return Read::Sample(sent[a]);
+        }
+        let s = ((tau - sent[a].stamp) / (sent[b].stamp - sent[a].stamp)).clamp(0.0, 1.0);
+        if !s.is_finite() {
+            return Read::Sample(sent[a]);
+        }
+        Read::Sample(interpolate(&sent[a], &sent[b], s))
+    }
+
+    #[test]
+    fn blocked_time_major_reads_are_the_per_sender_reads_on_random_delays_and_losses() {
+        // 600 senders: two full blocks and a partial one; some senders skip instants (no
+        // message), so their sequence numbers drift apart; links lose 30 %
+        let n = 600;
+        let capacity = 64;
+        let initial: Vec<Message<f64>> =
+            (0..n).map(|j| Message { sender: j as u16, ..message(-1.0 - j as f64) }).collect();
+        let mut h = BroadcastHistory::new(capacity, 0.01, &initial);
+        let mut links: Vec<Link> = (0..n).map(|_| link(capacity)).collect();
+        let mut sent: Vec<Vec<Message<f64>>> = vec![Vec::new(); n];
+        let mut delivered: Vec<Vec<bool>> = vec![Vec::new(); n];
+        let mut rng = Rng::new(7, 1);
+        let (mut reads, mut samples) = (0, 0);
+        for step in 0..300 {
+            let t = step as f64 * 0.01;
+            let offered: Vec<Message<f64>> = (0..n)
+                .map(|j| {
+                    let mut m = message(t + j as f64);
+                    m.sender = 9; // renamed to the sender's index on push
+                    m
+                })
+                .collect();
+            // a sender past the end of `messages` does not broadcast at this instant
+            let present = if rng.bernoulli(0.1) { rng.uniform_in(0.0, n as f64) as usize } else { n };
+            h.push_all(t, &offered[..present], step % 2 == 0);
+            for j in 0..n {
+                assert_eq!(h.fresh(j), j < present);
+                if j < present {
+                    let before = links[j].delivered;
+                    let seq = h.last_seq(j).expect("broadcast");
+                    assert_eq!(seq as usize, sent[j].len());
+                    links[j].transmit(seq, 0.3);
+                    sent[j].push(Message { sender: j as u16, stamp: t, ..offered[j] });
+                    delivered[j].push(links[j].delivered > before);
+                }
+            }
+            for _ in 0..50 {
+                let j = rng.uniform_in(0.0, n as f64) as usize;
+                let tau = t - rng.uniform_in(-0.02, 0.8);
+                let expected = naive_read(&sent[j], &delivered[j], &initial[j], capacity, tau);
+                let expected = match expected {
+                    Read::Initial(m) => Read::Initial(Message { stamp: f64::NEG_INFINITY, ..m }),
+                    r => r,
+                };
+                let got = h.read(j, tau, &links[j]);
+                assert_eq!(got, expected, "sender {j}, tau = {tau}, step {step}");
+                reads += 1;
+                samples += usize::from(matches!(got, Read::Sample(_)));
+            }
+        }
+        // both kinds of answer were checked, over many wrap-arounds of the slots
+        assert!(samples > reads / 2 && samples < reads, "{samples} samples of {reads} reads");
     }
 }

@@ -118,6 +118,16 @@ impl Plant for AnyPlant {
     fn derivative<E: Environment>(&self, t: f64, x: &[f64], inputs: &[Actuation<f64>], env: &E, dx: &mut [f64]) {
         each!(self, p => p.derivative(t, x, inputs, env, dx))
     }
+    fn rk4_step_per_agent<E: Environment>(
+        &self,
+        t: f64,
+        x: &mut [f64],
+        inputs: &[Actuation<f64>],
+        env: &E,
+        h: f64,
+    ) -> bool {
+        each!(self, p => p.rk4_step_per_agent(t, x, inputs, env, h))
+    }
     fn own_state(&self, x: &[f64], i: usize) -> OwnState<f64> {
         each!(self, p => p.own_state(x, i))
     }

@@ -5,6 +5,7 @@ use rayon::prelude::*;
 
 use super::kinematic_fixed_wing::LimitActivity;
 use super::{Environment, Plant, PlantFault};
+use crate::integrate::rk4::{MAX_AGENT_STATE, rk4_step_of_one_agent, stage_times};
 
 /// The dynamics of one vehicle that does not interact physically with the others.
 pub trait AgentModel: Send + Sync {
@@ -86,6 +87,41 @@ impl<M: AgentModel> Plant for Swarm<M> {
         {
             agent.derivative(xi, &inputs[i], env.force(i, t), env.wind(i, t), dxi);
         }
+    }
+
+    fn rk4_step_per_agent<E: Environment>(
+        &self,
+        t: f64,
+        x: &mut [f64],
+        inputs: &[Actuation<f64>],
+        env: &E,
+        h: f64,
+    ) -> bool {
+        let n = M::STATE_LEN;
+        if n > MAX_AGENT_STATE || x.len() != self.agents.len() * n || inputs.len() < self.agents.len() {
+            return false;
+        }
+        // the environment held at each stage time, as `derivative` holds it per stage
+        let times = stage_times(t, h);
+        let envs = times.map(|s| AtInstant::new(env, s));
+        let step = |(i, (agent, xi)): (usize, (&M, &mut [f64]))| {
+            rk4_step_of_one_agent(xi, h, |stage, xs, dx| {
+                let (e, s) = (&envs[stage], times[stage]);
+                agent.derivative(xs, &inputs[i], e.force(i, s), e.wind(i, s), dx)
+            })
+        };
+        if self.agents.len() >= PARALLEL_MIN_AGENTS {
+            // each agent's step reads only its own state: the same numbers on any thread
+            self.agents
+                .par_iter()
+                .zip(x.par_chunks_exact_mut(n))
+                .enumerate()
+                .with_min_len(AGENTS_PER_TASK)
+                .for_each(step);
+        } else {
+            self.agents.iter().zip(x.chunks_exact_mut(n)).enumerate().for_each(step);
+        }
+        true
     }
 
     fn own_state(&self, x: &[f64], i: usize) -> OwnState<f64> {
