@@ -46,13 +46,17 @@ fn bad_filter_parameters_name_their_key() {
 
 #[test]
 fn plants_without_an_inertial_force_input_are_refused() {
-    // P1's kinematic fixed-wing takes speed, heading and path-angle commands: refused at
-    // `safety.filter`, naming the plant (P4's quadrotors are filtered since the quadrotor case)
+    // P1's kinematic fixed-wing is filtered on its controllers' desired acceleration since the
+    // P1 case; the braking barrier needs `braking_acceleration` there (no deceleration is
+    // guaranteed at V_min), refused at its key (P4's quadrotors are filtered since the quadrotor case)
     let p1 = std::fs::read_to_string(common::scenario_path("p1_pbsmc_formation")).expect("shipped");
+    assert!(
+        Scenario::from_toml(&format!("{p1}\n[safety]\nfilter = \"cbf\"\nsafety_distance = 1.0\n"), "<safety>").is_ok()
+    );
     let (key, _, message) =
-        refused(&format!("{p1}\n[safety]\nfilter = \"cbf\"\nsafety_distance = 1.0\nmax_force = 5.0\n"));
-    assert_eq!(key, "safety.filter");
-    assert!(message.contains("kinematic_fixed_wing") && message.contains("double_integrator"), "{message}");
+        refused(&format!("{p1}\n[safety]\nfilter = \"cbf\"\nsafety_distance = 1.0\nbarrier = \"braking\"\n"));
+    assert_eq!(key, "safety.braking_acceleration");
+    assert!(message.contains("kinematic_fixed_wing") && message.contains("min_speed"), "{message}");
     let p4 = std::fs::read_to_string(common::scenario_path("p4_pid_no_delay")).expect("shipped");
     assert!(
         Scenario::from_toml(&format!("{p4}\n[safety]\nfilter = \"cbf\"\nsafety_distance = 1.0\n"), "<safety>").is_ok()

@@ -9,6 +9,7 @@ use formation_core::model::KinematicLimits;
 use formation_core::model::OnboardModel;
 use formation_core::observer::Eso;
 use formation_core::potential::BarrierPotential;
+use formation_core::safety::FilteredTick;
 use formation_core::saturation::AntiWindup;
 use formation_core::{Actuation, Controller, Observation, OwnState, ParamError, SHARED_LEN, TickFlags, Vec3};
 
@@ -136,6 +137,46 @@ pub fn build_controller(s: &Scenario, i: usize) -> Result<Box<dyn AgentControlle
                 .map_err(|e| p4_param_error(s, i, e))?;
             Ok(Box::new(ctrl))
         }
+        ControllerConfig::Pbsmc(_)
+        | ControllerConfig::ConsensusFormation(_)
+        | ControllerConfig::ImprovedSmc(_)
+        | ControllerConfig::Dmpc(_) => build_kinematic_controller(s, i, AsBuilt),
+        ControllerConfig::SlungLoadTransport(c) => c.build(s, i),
+        ControllerConfig::TargetFencing(c) => Ok(Box::new(crate::scenario::p3_config::build_target_fencing(s, i, c)?)),
+    }
+}
+
+/// What becomes of a built P1 controller: boxed as it is, or wrapped (the safety filter,
+/// `safety::FilteredKinematic`).
+pub(crate) trait KinematicWrap {
+    /// The simulator's object for `controller`.
+    fn wrap<C: FilteredTick<f64> + Send + 'static>(
+        self,
+        controller: C,
+    ) -> Result<Box<dyn AgentController>, ConfigError>;
+}
+
+/// P1's controllers as they are.
+struct AsBuilt;
+
+impl KinematicWrap for AsBuilt {
+    fn wrap<C: FilteredTick<f64> + Send + 'static>(
+        self,
+        controller: C,
+    ) -> Result<Box<dyn AgentController>, ConfigError> {
+        Ok(Box::new(controller))
+    }
+}
+
+/// Drone `i`'s P1 controller (PBSMC, consensus, ISMC or DMPC, all on the kinematic plant's
+/// lag inversion), handed to `wrap`.
+pub(crate) fn build_kinematic_controller<W: KinematicWrap>(
+    s: &Scenario,
+    i: usize,
+    wrap: W,
+) -> Result<Box<dyn AgentController>, ConfigError> {
+    let agent = &s.agents[i];
+    match &s.controller {
         ControllerConfig::Pbsmc(c) => {
             let limits = kinematic_limits(s)?;
             let params = PbsmcParams {
@@ -148,7 +189,7 @@ pub fn build_controller(s: &Scenario, i: usize) -> Result<Box<dyn AgentControlle
                 ks: c.ks,
                 boundary_layer: c.boundary_layer,
             };
-            Ok(Box::new(Pbsmc::new(params).map_err(|e| p1_error(s, i, e))?))
+            wrap.wrap(Pbsmc::new(params).map_err(|e| p1_error(s, i, e))?)
         }
         ControllerConfig::ConsensusFormation(c) => {
             let params = ConsensusFormationParams {
@@ -159,7 +200,7 @@ pub fn build_controller(s: &Scenario, i: usize) -> Result<Box<dyn AgentControlle
                 velocity_gain: c.velocity_gain,
                 leader_weight: c.leader_weight,
             };
-            Ok(Box::new(ConsensusFormation::new(params).map_err(|e| p1_error(s, i, e))?))
+            wrap.wrap(ConsensusFormation::new(params).map_err(|e| p1_error(s, i, e))?)
         }
         ControllerConfig::ImprovedSmc(c) => {
             let params = ImprovedSmcParams {
@@ -171,15 +212,14 @@ pub fn build_controller(s: &Scenario, i: usize) -> Result<Box<dyn AgentControlle
                 switching_gain: c.switching_gain,
                 boundary_layer: c.boundary_layer,
             };
-            Ok(Box::new(ImprovedSmc::new(params).map_err(|e| p1_error(s, i, e))?))
+            wrap.wrap(ImprovedSmc::new(params).map_err(|e| p1_error(s, i, e))?)
         }
         ControllerConfig::Dmpc(c) => {
             let d = crate::dmpc::Dmpc::new(c, kinematic_limits(s)?, agent.offset(), s.simulation.control_period)
                 .map_err(|e| p1_error(s, i, e))?;
-            Ok(Box::new(d))
+            wrap.wrap(d)
         }
-        ControllerConfig::SlungLoadTransport(c) => c.build(s, i),
-        ControllerConfig::TargetFencing(c) => Ok(Box::new(crate::scenario::p3_config::build_target_fencing(s, i, c)?)),
+        other => Err(ConfigError::new("controller", format!("`{}` is not one of P1's controllers", other.name()))),
     }
 }
 

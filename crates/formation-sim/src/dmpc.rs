@@ -20,6 +20,7 @@ use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, S
 use formation_core::control::{KinematicFormationBase, KinematicFormationCommand};
 use formation_core::model::{KinematicLimits, path_frame};
 use formation_core::observer::LeaderEstimatorParams;
+use formation_core::safety::{AccelerationFilter, FilteredTick, Unfiltered};
 use formation_core::{Actuation, Controller, Observation, OwnState, ParamError, SHARED_LEN, TermSink, TickFlags, Vec3};
 use serde::{Deserialize, Serialize};
 
@@ -203,18 +204,7 @@ impl Controller<f64> for Dmpc {
     type Output = KinematicFormationCommand<f64>;
 
     fn tick(&mut self, obs: &Observation<'_, f64>, dt: f64) -> Self::Output {
-        let Some(mut prep) = self.base.prepare(obs, dt) else { return self.base.fallback(obs) };
-        let (e_q, e_v) = (prep.error.position, prep.error.velocity);
-        let requested = match self.solve(&obs.own, &e_q, &e_v) {
-            Some(u) => u,
-            None => {
-                self.failed_solves += 1;
-                prep.flags.non_finite_input = true;
-                Vec3::zeros()
-            }
-        };
-        let z = Vec3::zeros();
-        self.base.finish(obs, &prep, requested, z, z, z, None, None)
+        self.tick_filtered(obs, dt, &mut Unfiltered)
     }
 
     fn actuation(output: &Self::Output) -> Actuation<f64> {
@@ -235,6 +225,30 @@ impl Controller<f64> for Dmpc {
 
     fn shared(&self, _own: &OwnState<f64>) -> [f64; SHARED_LEN] {
         self.base.shared()
+    }
+}
+
+/// The safety filter's hook: the first planned acceleration goes through `filter` before
+/// the lag inversion, as for PBSMC (docs/safety.md, "P1's kinematic fixed-wing").
+impl FilteredTick<f64> for Dmpc {
+    fn tick_filtered<F: AccelerationFilter<f64>>(
+        &mut self,
+        obs: &Observation<'_, f64>,
+        dt: f64,
+        filter: &mut F,
+    ) -> KinematicFormationCommand<f64> {
+        let Some(mut prep) = self.base.prepare(obs, dt) else { return self.base.fallback(obs) };
+        let (e_q, e_v) = (prep.error.position, prep.error.velocity);
+        let requested = match self.solve(&obs.own, &e_q, &e_v) {
+            Some(u) => u,
+            None => {
+                self.failed_solves += 1;
+                prep.flags.non_finite_input = true;
+                Vec3::zeros()
+            }
+        };
+        let z = Vec3::zeros();
+        self.base.finish(obs, &prep, requested, z, z, z, None, None, filter)
     }
 }
 

@@ -4,6 +4,7 @@
 
 pub mod clarabel_projection;
 pub mod filtered_controller;
+pub mod filtered_kinematic;
 pub mod filtered_quadrotor;
 pub mod safety_compare;
 pub mod safety_config;
@@ -11,6 +12,7 @@ pub mod safety_summary;
 
 pub use clarabel_projection::{ProjectionStatus, project_with_clarabel};
 pub use filtered_controller::{FilteredController, InfeasibleEvent, SafetyStats};
+pub use filtered_kinematic::FilteredKinematic;
 pub use filtered_quadrotor::FilteredQuadrotor;
 pub use safety_compare::SafetyRow;
 pub use safety_config::{FilterKind, SafetyConfig, SolverKind};
@@ -27,6 +29,10 @@ pub fn build_agent_controller(s: &Scenario, i: usize) -> Result<Box<dyn AgentCon
     let Some(settings) = section.resolve(s).map_err(|e| e.within("safety"))? else { return Ok(inner) };
     if settings.quadrotor.is_some() {
         return build_filtered_quadrotor(s, i, settings);
+    }
+    if settings.kinematic.is_some() {
+        let wrap = filtered_kinematic::WithKinematicFilter { agent: i, mass: s.agents[i].mass, settings };
+        return crate::controllers::build_kinematic_controller(s, i, wrap);
     }
     let wrapped = FilteredController::new(inner, i, s.agents[i].mass, settings)
         .map_err(|e| ConfigError::new(format!("safety.{}", e.parameter()), e.to_string()))?;

@@ -12,6 +12,7 @@ use crate::model::{KinematicLimits, velocity_of};
 use crate::observation::Observation;
 use crate::observer::{FORMATION_OFFSET_SLOTS, LeaderEstimatorParams};
 use crate::real::Real;
+use crate::safety::{AccelerationFilter, FilteredTick, Unfiltered};
 
 use super::kinematic_formation::{KinematicFormationBase, KinematicFormationCommand};
 
@@ -53,6 +54,21 @@ impl<T: Real> Controller<T> for ConsensusFormation<T> {
     type Output = KinematicFormationCommand<T>;
 
     fn tick(&mut self, obs: &Observation<'_, T>, dt: T) -> Self::Output {
+        self.tick_filtered(obs, dt, &mut Unfiltered)
+    }
+
+    super::kinematic_formation::kinematic_output_methods!();
+}
+
+/// The safety filter's hook: the law's acceleration goes through `filter` before the lag
+/// inversion (docs/safety.md, "P1's kinematic fixed-wing").
+impl<T: Real> FilteredTick<T> for ConsensusFormation<T> {
+    fn tick_filtered<F: AccelerationFilter<T>>(
+        &mut self,
+        obs: &Observation<'_, T>,
+        dt: T,
+        filter: &mut F,
+    ) -> KinematicFormationCommand<T> {
         let Some(mut prep) = self.base.prepare(obs, dt) else { return self.base.fallback(obs) };
         let p = &self.params;
         let r_i = obs.own.position - p.offset;
@@ -79,10 +95,8 @@ impl<T: Real> Controller<T> for ConsensusFormation<T> {
         let proportional = -dq * p.position_gain;
         let derivative = -dv * p.velocity_gain;
         let requested = proportional + derivative;
-        self.base.finish(obs, &prep, requested, proportional, derivative, Vec3::zeros(), None, None)
+        self.base.finish(obs, &prep, requested, proportional, derivative, Vec3::zeros(), None, None, filter)
     }
-
-    super::kinematic_formation::kinematic_output_methods!();
 }
 
 #[cfg(test)]

@@ -11,6 +11,7 @@ use crate::model::KinematicLimits;
 use crate::observation::Observation;
 use crate::observer::LeaderEstimatorParams;
 use crate::real::Real;
+use crate::safety::{AccelerationFilter, FilteredTick, Unfiltered};
 use crate::saturation::BoundaryLayer;
 
 use super::kinematic_formation::{KinematicFormationBase, KinematicFormationCommand};
@@ -57,6 +58,21 @@ impl<T: Real> Controller<T> for ImprovedSmc<T> {
     type Output = KinematicFormationCommand<T>;
 
     fn tick(&mut self, obs: &Observation<'_, T>, dt: T) -> Self::Output {
+        self.tick_filtered(obs, dt, &mut Unfiltered)
+    }
+
+    super::kinematic_formation::kinematic_output_methods!();
+}
+
+/// The safety filter's hook: the law's acceleration goes through `filter` before the lag
+/// inversion (docs/safety.md, "P1's kinematic fixed-wing").
+impl<T: Real> FilteredTick<T> for ImprovedSmc<T> {
+    fn tick_filtered<F: AccelerationFilter<T>>(
+        &mut self,
+        obs: &Observation<'_, T>,
+        dt: T,
+        filter: &mut F,
+    ) -> KinematicFormationCommand<T> {
         let Some(prep) = self.base.prepare(obs, dt) else { return self.base.fallback(obs) };
         let p = &self.params;
         let (e_q, e_v) = (prep.error.position, prep.error.velocity);
@@ -67,10 +83,8 @@ impl<T: Real> Controller<T> for ImprovedSmc<T> {
         let requested = proportional + derivative + switching;
         let h = modified_hamiltonian(&e_v, &s);
         let hamiltonian = Vec3::new(h.total, h.kinetic, h.sliding);
-        self.base.finish(obs, &prep, requested, proportional, derivative, switching, Some(s), Some(hamiltonian))
+        self.base.finish(obs, &prep, requested, proportional, derivative, switching, Some(s), Some(hamiltonian), filter)
     }
-
-    super::kinematic_formation::kinematic_output_methods!();
 }
 
 #[cfg(test)]

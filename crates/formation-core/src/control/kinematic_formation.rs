@@ -13,6 +13,7 @@ use crate::model::KinematicLimits;
 use crate::observation::Observation;
 use crate::observer::{FORMATION_OFFSET_SLOTS, LeaderEstimator, LeaderEstimatorParams, LeaderState};
 use crate::real::Real;
+use crate::safety::AccelerationFilter;
 
 /// One tick of a P1 controller, with its breakdown (inertial accelerations in m/s^2).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -126,9 +127,11 @@ impl<T: Real> KinematicFormationBase<T> {
         Some(Prepared { leader, error: formation_error(own, &leader, &self.offset), flags })
     }
 
-    /// The command that realises `requested` within the limits, with the breakdown filled in.
+    /// The command that realises `requested`, after `filter` (the safety filter's hook,
+    /// [`Unfiltered`](crate::safety::Unfiltered) without one), within the limits, with the
+    /// breakdown filled in (`requested` stays the law's own, `realised` is of the filtered one).
     #[allow(clippy::too_many_arguments)]
-    pub fn finish(
+    pub fn finish<F: AccelerationFilter<T>>(
         &mut self,
         obs: &Observation<'_, T>,
         prepared: &Prepared<T>,
@@ -138,6 +141,7 @@ impl<T: Real> KinematicFormationBase<T> {
         switching: Vec3<T>,
         sliding_variable: Option<Vec3<T>>,
         hamiltonian: Option<Vec3<T>>,
+        filter: &mut F,
     ) -> KinematicFormationCommand<T> {
         let mut flags = prepared.flags;
         let requested = if is_finite3(&requested) {
@@ -147,7 +151,8 @@ impl<T: Real> KinematicFormationBase<T> {
             Vec3::zeros()
         };
         let own = &obs.own;
-        let c = self.limits.command_for(own.velocity.norm(), own.attitude.z, own.attitude.y, &requested);
+        let filtered = filter.filter(obs, requested);
+        let c = self.limits.command_for(own.velocity.norm(), own.attitude.z, own.attitude.y, &filtered);
         flags.saturated = c.saturated;
         let cmd = KinematicFormationCommand {
             actuation: Actuation::SpeedHeadingPath(c.command),

@@ -4,7 +4,7 @@ use formation_core::safety::{BarrierKind, CbfFilterParams, InfeasibleFallback, I
 use serde::{Deserialize, Serialize};
 
 use formation_core::control::SaturationScope;
-use formation_core::model::{FixedWingParams, ThrustLoadBankModel};
+use formation_core::model::{FixedWingParams, KinematicLimits, ThrustLoadBankModel};
 
 use crate::ConfigError;
 use crate::scenario::{ControllerConfig, PlantConfig, Scenario};
@@ -109,6 +109,9 @@ pub struct ResolvedSafety {
     /// on `[plant.quadrotor]` under P4's controllers: the inner polytope of the accelerations
     /// the tilt and thrust limits reach (the same for every drone: thrust-to-weight is common)
     pub quadrotor: Option<InputPolytope<f64>>,
+    /// on P1's `[plant.kinematic_fixed_wing]` under P1's controllers: the lags and Table 1
+    /// limits, whose box in the path frame is rebuilt from each drone's state every tick
+    pub kinematic: Option<KinematicLimits<f64>>,
 }
 
 /// The fixed-wing point mass's input, for filtering in inertial acceleration.
@@ -139,6 +142,7 @@ impl SafetyConfig {
             _ => None,
         };
         let quadrotor = quadrotor_bound(s)?;
+        let kinematic = kinematic_bound(s)?;
         let wind_axis = match (&s.plant, &s.controller) {
             (PlantConfig::DoubleIntegrator(_) | PlantConfig::FixedWingLoadFactor(_) | PlantConfig::Quadrotor(_), _) => {
                 None
@@ -149,6 +153,7 @@ impl SafetyConfig {
                     around_trim: c.saturation_scope == SaturationScope::Manoeuvre,
                 })
             }
+            (PlantConfig::KinematicFixedWing(_), _) => None,
             (PlantConfig::FixedWingPointMass(_), c) => {
                 return Err(ConfigError::new(
                     "filter",
@@ -162,7 +167,7 @@ impl SafetyConfig {
                 return Err(ConfigError::new(
                     "filter",
                     format!(
-                        "the CBF filter acts on inertial accelerations: it supports `[plant.double_integrator]`, `[plant.fixed_wing_point_mass]`, `[plant.fixed_wing_load_factor]` and `[plant.quadrotor]` (P4's controllers), not `{}` (docs/safety.md, \"Which plants\")",
+                        "the CBF filter acts on inertial accelerations: it supports `[plant.double_integrator]`, `[plant.fixed_wing_point_mass]`, `[plant.fixed_wing_load_factor]`, `[plant.quadrotor]` (P4's controllers) and `[plant.kinematic_fixed_wing]` (P1's controllers), not `{}` (docs/safety.md, \"Which plants\")",
                         s.plant.name()
                     ),
                 ));
@@ -183,6 +188,8 @@ impl SafetyConfig {
             None if thrust_load_bank.is_some() => 1.0,
             // quadrotors: the bound is the tilt and thrust polytope, not a force box
             None if quadrotor.is_some() => 1.0,
+            // P1's kinematic fixed-wing: the bound is its lags and Table 1 limits
+            None if kinematic.is_some() => 1.0,
             None => {
                 return Err(ConfigError::new(
                     "max_force",
@@ -199,6 +206,7 @@ impl SafetyConfig {
         let heaviest = s.agents.iter().map(|a| a.mass).fold(0.0, f64::max);
         let (neighbour, braking) = match &thrust_load_bank {
             None if quadrotor.is_some() => quadrotor_defaults(s),
+            None if kinematic.is_some() => kinematic_defaults(self, kinematic.as_ref())?,
             None => (3f64.sqrt() * max_force / lightest, max_force / heaviest),
             Some(m) => {
                 // |a + g e_z| <= g n_max (normal) + T_max / m (path): a bound on any neighbour's
@@ -235,7 +243,15 @@ impl SafetyConfig {
             };
             ConfigError::new(key, e.to_string())
         })?;
-        Ok(Some(ResolvedSafety { params, max_force, solver: self.solver, wind_axis, thrust_load_bank, quadrotor }))
+        Ok(Some(ResolvedSafety {
+            params,
+            max_force,
+            solver: self.solver,
+            wind_axis,
+            thrust_load_bank,
+            quadrotor,
+            kinematic,
+        }))
     }
 }
 
@@ -289,4 +305,44 @@ fn quadrotor_bound(s: &Scenario) -> Result<Option<InputPolytope<f64>>, ConfigErr
 fn quadrotor_defaults(s: &Scenario) -> (f64, f64) {
     let (g, tilt, thrust) = quadrotor_limits(s).unwrap_or((0.0, 0.0, 0.0));
     (thrust + g, formation_core::safety::tilt_thrust_braking_acceleration(g, tilt, thrust).unwrap_or(0.0))
+}
+
+/// P1's lags and limits when P1's controllers run on `[plant.kinematic_fixed_wing]`
+/// (docs/safety.md, "P1's kinematic fixed-wing"), or the refusal of any other controller there.
+fn kinematic_bound(s: &Scenario) -> Result<Option<KinematicLimits<f64>>, ConfigError> {
+    match (&s.plant, &s.controller) {
+        (
+            PlantConfig::KinematicFixedWing(l),
+            ControllerConfig::Pbsmc(_)
+            | ControllerConfig::ConsensusFormation(_)
+            | ControllerConfig::ImprovedSmc(_)
+            | ControllerConfig::Dmpc(_),
+        ) => Ok(Some(*l)),
+        (PlantConfig::KinematicFixedWing(_), c) => Err(ConfigError::new(
+            "filter",
+            format!(
+                "on `[plant.kinematic_fixed_wing]` the CBF filter acts on the desired acceleration of P1's controllers before their lag inversion: it needs `pbsmc`, `consensus_formation`, `improved_smc` or `dmpc`, not `{}`",
+                c.name()
+            ),
+        )),
+        _ => Ok(None),
+    }
+}
+
+/// Defaults on P1's kinematic fixed-wing: a neighbour accelerates at most
+/// `sqrt(a_max^2 + 2 (omega_max V_max)^2)`. The braking barrier's `a_i` has no default: at
+/// `V_min` the aircraft cannot slow down along its path (nor climb at `gamma_max`), so the box
+/// guarantees no deceleration in every direction; it must be given.
+fn kinematic_defaults(
+    section: &SafetyConfig,
+    limits: Option<&KinematicLimits<f64>>,
+) -> Result<(f64, f64), ConfigError> {
+    if section.barrier == formation_core::safety::BarrierKind::Braking && section.braking_acceleration.is_none() {
+        return Err(ConfigError::new(
+            "braking_acceleration",
+            "on `[plant.kinematic_fixed_wing]` the braking barrier needs the braking acceleration to assume: the lags and limits guarantee none in every direction (at `min_speed` the aircraft cannot slow along its path); give it here (docs/safety.md)",
+        ));
+    }
+    let neighbour = limits.map_or(0.0, formation_core::safety::speed_heading_path_max_acceleration);
+    Ok((neighbour, 1.0))
 }
