@@ -157,7 +157,8 @@ mod tests {
         assert_eq!(a, Vec3::zeros());
         let [t, _, b] = path_frame(0.0, core::f64::consts::FRAC_PI_4);
         assert!(p.violation(&(-t * 0.01)) > 0.0 && p.violation(&(b * 0.01)) > 0.0);
-        assert!(p.violation(&(t * 0.01)) < 0.0 && p.violation(&(-b * 0.01)) < 0.0);
+        // the open sides (points on the closed faces are still inside, violation 0)
+        assert!(p.violation(&(t * 0.01)) <= 0.0 && p.violation(&(-b * 0.01)) <= 0.0);
         assert_eq!(speed_heading_path_inradius(&l, &slow), Some(0.0));
         // at cruise the inradius is the smallest half-width: omega_max V cos(gamma) = 5.4 m/s^2
         let cruise = own(27.0, 0.0, 0.0);
