@@ -26,5 +26,7 @@ pub use integral_backstepping_smc::{ChannelInput, ChannelOutput, IbsmcChannel, I
 pub use kinematic_formation::{KinematicFormationBase, KinematicFormationCommand, Prepared};
 pub use pbsmc::{Pbsmc, PbsmcParams};
 pub use pid::{Pid3, PidParams, PidTerms};
-pub use slung_load_transport::{SlungLoadCommand, SlungLoadTransport, SlungLoadTransportParams, tanh_saturation};
+pub use slung_load_transport::{
+    SlungLoadCommand, SlungLoadTransport, SlungLoadTransportParams, tanh_saturation, tilt_cosine,
+};
 pub use target_fencing::{FencingActuator, FencingCommand, TargetFencing, TargetFencingParams};

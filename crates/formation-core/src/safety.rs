@@ -8,6 +8,7 @@ pub mod braking_barrier;
 pub mod cbf_filter;
 pub mod half_space_qp;
 pub mod input_polytope;
+pub mod slung_load_polytope;
 pub mod thrust_load_bank_acceleration;
 pub mod tilt_thrust_polytope;
 pub mod wind_axis_acceleration;
@@ -18,6 +19,7 @@ pub use braking_barrier::{box_braking_acceleration, braking_barrier_constraint};
 pub use cbf_filter::{BarrierKind, CbfFilter, CbfFilterParams, InfeasibleFallback, SafetyCommand, SafetyStatus};
 pub use half_space_qp::{HalfSpaces, MAX_VARS, QpSolution, QpStatus};
 pub use input_polytope::{InputPolytope, MAX_BOUND_ROWS};
+pub use slung_load_polytope::{slung_load_braking_acceleration, slung_load_polytope};
 pub use thrust_load_bank_acceleration::thrust_load_bank_polytope;
 pub use tilt_thrust_polytope::{tilt_thrust_braking_acceleration, tilt_thrust_polytope};
 pub use wind_axis_acceleration::{

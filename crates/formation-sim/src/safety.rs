@@ -25,7 +25,7 @@ pub fn build_agent_controller(s: &Scenario, i: usize) -> Result<Box<dyn AgentCon
     let inner = build_controller(s, i)?;
     let Some(section) = &s.safety else { return Ok(inner) };
     let Some(settings) = section.resolve(s).map_err(|e| e.within("safety"))? else { return Ok(inner) };
-    if settings.quadrotor.is_some() {
+    if settings.quadrotor.is_some() || settings.slung_load.is_some() {
         return build_filtered_quadrotor(s, i, settings);
     }
     let wrapped = FilteredController::new(inner, i, s.agents[i].mass, settings)
@@ -33,7 +33,7 @@ pub fn build_agent_controller(s: &Scenario, i: usize) -> Result<Box<dyn AgentCon
     Ok(Box::new(wrapped))
 }
 
-/// P4's controller of drone `i` with the filter in its tick (`FilteredTick`).
+/// P4's or P2's controller of drone `i` with the filter in its tick (`FilteredTick`).
 fn build_filtered_quadrotor(
     s: &Scenario,
     i: usize,
@@ -45,23 +45,25 @@ fn build_filtered_quadrotor(
     let mass = s.agents[i].mass;
     let wrap_error =
         |e: formation_core::ParamError| ConfigError::new(format!("safety.{}", e.parameter()), e.to_string());
-    let air = quadrotor_airframe(s, i)?;
     match &s.controller {
         ControllerConfig::CascadePid(c) => {
             let ctrl = c
-                .params(i, s.agents.len(), air)
+                .params(i, s.agents.len(), quadrotor_airframe(s, i)?)
                 .and_then(CascadePid::<f64, DELAY_CAPACITY>::new)
                 .map_err(|e| p4_param_error(s, i, e))?;
             Ok(Box::new(FilteredQuadrotor::new(ctrl, i, mass, settings).map_err(wrap_error)?))
         }
         ControllerConfig::DelaySynchronization(c) => {
             let ctrl = c
-                .params(i, s.agents.len(), air)
+                .params(i, s.agents.len(), quadrotor_airframe(s, i)?)
                 .and_then(DelaySynchronization::<f64, DELAY_CAPACITY>::new)
                 .map_err(|e| p4_param_error(s, i, e))?;
             Ok(Box::new(FilteredQuadrotor::new(ctrl, i, mass, settings).map_err(wrap_error)?))
         }
-        // `SafetyConfig::resolve` sets `quadrotor` only for these two
+        ControllerConfig::SlungLoadTransport(c) => {
+            Ok(Box::new(FilteredQuadrotor::new(c.controller(s, i)?, i, mass, settings).map_err(wrap_error)?))
+        }
+        // `SafetyConfig::resolve` sets `quadrotor` or `slung_load` only for these three
         other => Err(ConfigError::new("safety.filter", format!("no quadrotor filter for `{}`", other.name()))),
     }
 }

@@ -20,6 +20,7 @@ use crate::observation::Observation;
 use crate::observer::{DisturbanceObserver, EdoParams};
 use crate::performance::{Envelope, EnvelopeKind, EnvelopeParams};
 use crate::real::Real;
+use crate::safety::{AccelerationFilter, FilteredTick, Unfiltered};
 use crate::saturation::{AuxiliarySystem, BoundaryLayer};
 use crate::state::OwnState;
 
@@ -121,6 +122,12 @@ pub struct SlungLoadTransport<T: Real> {
     reference_rate: Vec3<T>,
 }
 
+/// `cos(theta) cos(phi)` of `attitude` (roll, pitch, yaw), floored at 0.2: the thrust's share
+/// along `e_z` in the z channel's gain `c / m` (section 2.3.4).
+pub fn tilt_cosine<T: Real>(attitude: &Vec3<T>) -> T {
+    clamp(attitude.y.cos() * attitude.x.cos(), cst(0.2), T::one())
+}
+
 /// `x` through `limit tanh(x / limit)`: the saturation the plant applies (P2 Table 1).
 pub fn tanh_saturation<T: Real>(x: T, limit: T) -> T {
     limit * (x / limit).tanh()
@@ -220,6 +227,59 @@ impl<T: Real> Controller<T> for SlungLoadTransport<T> {
     type Output = SlungLoadCommand<T>;
 
     fn tick(&mut self, obs: &Observation<'_, T>, dt: T) -> SlungLoadCommand<T> {
+        self.tick_filtered(obs, dt, &mut Unfiltered)
+    }
+
+    fn actuation(output: &SlungLoadCommand<T>) -> Actuation<T> {
+        output.actuation
+    }
+
+    fn flags(output: &SlungLoadCommand<T>) -> TickFlags {
+        output.flags
+    }
+
+    fn terms(o: &SlungLoadCommand<T>, sink: &mut TermSink<'_, T>) {
+        sink("desired_position", o.desired_position);
+        sink("position_error", o.position_error);
+        sink("position_upper", o.position_upper);
+        sink("position_lower", o.position_lower);
+        sink("attitude_reference", o.attitude_reference);
+        sink("attitude_error", o.attitude_error);
+        sink("attitude_upper", o.attitude_upper);
+        sink("attitude_lower", o.attitude_lower);
+        sink("disturbance_estimate", o.disturbance);
+        sink("attitude_disturbance", o.attitude_disturbance);
+        sink("inputs_u1_u2_u3", Vec3::new(o.inputs[0], o.inputs[1], o.inputs[2]));
+        sink("input_u4", Vec3::new(o.inputs[3], o.horizontal_force[0], o.horizontal_force[1]));
+        sink("sliding_variable", o.sliding);
+        sink("aux_state", o.aux);
+        sink("position_breached", o.envelope_breached[0]);
+        sink("attitude_breached", o.envelope_breached[1]);
+    }
+
+    fn shared(&self, _own: &OwnState<T>) -> [T; SHARED_LEN] {
+        let mut s = [T::zero(); SHARED_LEN];
+        let d = self.generator.desired().unwrap_or(self.params.load.at(T::zero()).position + self.params.offset);
+        let o = self.params.offset;
+        s[..6].copy_from_slice(&[d.x, d.y, d.z, o.x, o.y, o.z]);
+        s
+    }
+
+    fn disturbance_estimate(&self) -> Option<Vec3<T>> {
+        self.edo.as_ref().map(|[a, _]| a.estimate().disturbance * self.params.mass)
+    }
+}
+
+/// The safety filter's hook: the position channels' command `(u_x/m, u_y/m, g_z U1 - g)` and the
+/// EDO's `d_t` go through `filter` before the attitude reference of section 2.3.6 (docs/safety.md,
+/// "P2's slung load").
+impl<T: Real> FilteredTick<T> for SlungLoadTransport<T> {
+    fn tick_filtered<F: AccelerationFilter<T>>(
+        &mut self,
+        obs: &Observation<'_, T>,
+        dt: T,
+        filter: &mut F,
+    ) -> SlungLoadCommand<T> {
         let own = obs.own;
         if !(own.is_finite() && obs.time.is_finite() && dt.is_finite() && dt > T::zero()) {
             return self.hover(TickFlags { non_finite_input: true, ..TickFlags::default() });
@@ -245,7 +305,7 @@ impl<T: Real> Controller<T> for SlungLoadTransport<T> {
                 ps.sin() * th.sin() * ph.cos() - ps.cos() * ph.sin(),
                 th.cos() * ph.cos(),
             );
-            (clamp(th.cos() * ph.cos(), cst(0.2), T::one()), bz)
+            (tilt_cosine(&att), bz)
         };
         // applied inputs of the last period as the controller models them (tanh saturation)
         let sat: [T; 4] = core::array::from_fn(|k| tanh_saturation(self.last[k], p.input_limits[k]));
@@ -310,10 +370,21 @@ impl<T: Real> Controller<T> for SlungLoadTransport<T> {
         );
         let cz = self.position[2]
             .step(&input(1, (set.position.z, set.velocity.z), (pos.z, vel.z), -g, g_z, d_t.z, h_a.x), dt);
+        // the safety filter's hook: the channels ask `a = (u_x/m, u_y/m, g_z U1 - g)` of the
+        // thrust, the drone realises `a + d_t` (docs/safety.md, "P2's slung load")
+        let asked = Vec3::new(cx.u / m, cy.u / m, g_z * cz.u - g);
+        let (u_x, u_y, u_z) = match filter.filter_disturbed(obs, asked, d_t) {
+            Some(a) if a.iter().all(|v| v.is_finite()) => (a.x * m, a.y * m, (a.z + g) / g_z),
+            Some(_) => {
+                flags.non_finite_input = true;
+                (cx.u, cy.u, cz.u)
+            }
+            None => (cx.u, cy.u, cz.u),
+        };
         let limit_cmd = |u: T, k: usize| clamp(u, -p.input_limits[k] * cst(3.0), p.input_limits[k] * cst(3.0));
-        let u1 = clamp(cz.u, T::zero(), p.input_limits[0] * cst(3.0));
+        let u1 = clamp(u_z, T::zero(), p.input_limits[0] * cst(3.0));
         // section 2.3.6: the tilt that realises u_x, u_y
-        let reference = attitude_reference(cx.u, cy.u, tanh_saturation(u1, p.input_limits[0]), p.yaw, p.max_tilt);
+        let reference = attitude_reference(u_x, u_y, tanh_saturation(u1, p.input_limits[0]), p.yaw, p.max_tilt);
         flags.saturated |= reference.clamped;
         let att_ref = Vec3::new(reference.roll, reference.pitch, p.yaw);
         if let Some((t_prev, r_prev)) = self.reference_prev {
@@ -347,7 +418,7 @@ impl<T: Real> Controller<T> for SlungLoadTransport<T> {
         SlungLoadCommand {
             actuation: Actuation::ThrustTorque { thrust: inputs[0], torque },
             inputs,
-            horizontal_force: [cx.u, cy.u],
+            horizontal_force: [u_x, u_y],
             desired_position: set.position,
             position_error: ch3(&cx, &cy, &cz, |o| o.error),
             position_upper: ch3(&cx, &cy, &cz, |o| o.upper),
@@ -367,45 +438,6 @@ impl<T: Real> Controller<T> for SlungLoadTransport<T> {
             ],
             flags,
         }
-    }
-
-    fn actuation(output: &SlungLoadCommand<T>) -> Actuation<T> {
-        output.actuation
-    }
-
-    fn flags(output: &SlungLoadCommand<T>) -> TickFlags {
-        output.flags
-    }
-
-    fn terms(o: &SlungLoadCommand<T>, sink: &mut TermSink<'_, T>) {
-        sink("desired_position", o.desired_position);
-        sink("position_error", o.position_error);
-        sink("position_upper", o.position_upper);
-        sink("position_lower", o.position_lower);
-        sink("attitude_reference", o.attitude_reference);
-        sink("attitude_error", o.attitude_error);
-        sink("attitude_upper", o.attitude_upper);
-        sink("attitude_lower", o.attitude_lower);
-        sink("disturbance_estimate", o.disturbance);
-        sink("attitude_disturbance", o.attitude_disturbance);
-        sink("inputs_u1_u2_u3", Vec3::new(o.inputs[0], o.inputs[1], o.inputs[2]));
-        sink("input_u4", Vec3::new(o.inputs[3], o.horizontal_force[0], o.horizontal_force[1]));
-        sink("sliding_variable", o.sliding);
-        sink("aux_state", o.aux);
-        sink("position_breached", o.envelope_breached[0]);
-        sink("attitude_breached", o.envelope_breached[1]);
-    }
-
-    fn shared(&self, _own: &OwnState<T>) -> [T; SHARED_LEN] {
-        let mut s = [T::zero(); SHARED_LEN];
-        let d = self.generator.desired().unwrap_or(self.params.load.at(T::zero()).position + self.params.offset);
-        let o = self.params.offset;
-        s[..6].copy_from_slice(&[d.x, d.y, d.z, o.x, o.y, o.z]);
-        s
-    }
-
-    fn disturbance_estimate(&self) -> Option<Vec3<T>> {
-        self.edo.as_ref().map(|[a, _]| a.estimate().disturbance * self.params.mass)
     }
 }
 
@@ -469,6 +501,30 @@ mod tests {
         assert!((out.inputs[0] - 1.8 * 9.81).abs() < 1e-6, "{:?}", out.inputs);
         assert!(out.attitude_reference.norm() < 1e-9);
         assert!(!out.flags.any());
+    }
+
+    /// Asks for a fixed realised acceleration whatever the controller wants.
+    struct Realise(Vec3<f64>);
+    impl AccelerationFilter<f64> for Realise {
+        fn filter(&mut self, _obs: &Observation<'_, f64>, _desired: Vec3<f64>) -> Vec3<f64> {
+            self.0
+        }
+    }
+
+    #[test]
+    fn the_filter_hook_sets_the_horizontal_forces_and_the_thrust_and_unfiltered_is_tick() {
+        let own = OwnState::new(Vec3::new(1.4, 0.1, 4.5), Vec3::new(0.2, 0.0, 0.0));
+        let obs = Observation::alone(0.0, own);
+        let (mut a, mut b) =
+            (SlungLoadTransport::<f64>::new(params()).unwrap(), SlungLoadTransport::new(params()).unwrap());
+        assert_eq!(a.tick(&obs, 0.01), b.tick_filtered(&obs, 0.01, &mut Unfiltered));
+        let mut c = SlungLoadTransport::<f64>::new(params()).unwrap();
+        let out = c.tick_filtered(&obs, 0.01, &mut Realise(Vec3::new(1.0, -0.5, 0.2)));
+        // level drone, EDO warm-started at zero: the command is the realised acceleration
+        let d = out.disturbance / 1.8;
+        assert!((out.horizontal_force[0] - 1.8 * (1.0 - d.x)).abs() < 1e-9, "{out:?}");
+        assert!((out.horizontal_force[1] - 1.8 * (-0.5 - d.y)).abs() < 1e-9);
+        assert!((out.inputs[0] - 1.8 * (0.2 - d.z + 9.81)).abs() < 1e-9, "{:?}", out.inputs);
     }
 
     #[test]

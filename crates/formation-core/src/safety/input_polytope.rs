@@ -65,6 +65,17 @@ impl<T: Real> InputPolytope<T> {
         self.len == 0
     }
 
+    /// The polytope moved by `offset`: `a` is inside the result iff `a - offset` is inside
+    /// this one (rows `g_k^T a <= c_k + g_k^T offset`; an aligned box stays aligned).
+    pub fn translated(&self, offset: &Vec3<T>) -> Self {
+        let mut p = *self;
+        for k in 0..self.len {
+            p.bounds[k] = self.bounds[k] + self.normals[k].dot(offset);
+        }
+        p.aligned = self.aligned.map(|(lo, hi)| (lo + offset, hi + offset));
+        p
+    }
+
     /// The box, when the polytope is one.
     pub fn aligned_box(&self) -> Option<(Vec3<T>, Vec3<T>)> {
         self.aligned
@@ -87,6 +98,17 @@ impl<T: Real> InputPolytope<T> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_translated_polytope_holds_the_moved_points() {
+        let p = InputPolytope::<f64>::from_box(&Vec3::new(-1.0, -2.0, -3.0), &Vec3::new(1.0, 2.0, 3.0));
+        let d = Vec3::new(0.5, -1.0, 2.0);
+        let q = p.translated(&d);
+        for a in [Vec3::new(0.9, 1.9, -2.9), Vec3::new(1.1, 0.0, 0.0), Vec3::new(0.0, -2.5, 3.5)] {
+            assert!((q.violation(&(a + d)) - p.violation(&a)).abs() < 1e-12, "{a}");
+        }
+        assert_eq!(q.aligned_box(), Some((Vec3::new(-0.5, -3.0, -1.0), Vec3::new(1.5, 1.0, 5.0))));
+    }
 
     #[test]
     fn a_box_has_six_rows_and_clamps() {

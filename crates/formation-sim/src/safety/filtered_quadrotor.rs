@@ -1,42 +1,105 @@
-//! P4's quadrotor controllers behind the CBF safety filter: the filter runs inside the
-//! controller's tick, on the position loop's desired acceleration, before `thrust_vector`
-//! and the attitude loop (`FilteredTick`), inside the inner polytope of what the tilt and
-//! thrust limits reach (docs/safety.md, "Quadrotors").
+//! Quadrotor controllers behind the CBF safety filter: the filter runs inside the
+//! controller's tick, on the position loop's desired acceleration, before the attitude loop
+//! (`FilteredTick`), inside the inner polytope of what the tilt and thrust limits reach:
+//! P4's (`thrust_vector`, docs/safety.md, "Quadrotors") and P2's transport controller (its
+//! polytope per tick from the attitude, shifted by the EDO's estimate; "P2's slung load").
 
 use std::time::Instant;
 
-use formation_core::safety::{AccelerationFilter, CbfFilter, FilteredTick, InputPolytope, SafetyCommand};
+use formation_core::control::tilt_cosine;
+use formation_core::safety::{
+    AccelerationFilter, CbfFilter, FilteredTick, InputPolytope, SafetyCommand, slung_load_polytope,
+};
 use formation_core::{Actuation, Controller, Observation, OwnState, SHARED_LEN, Vec3};
 
 use super::filtered_controller::{SafetyStats, clarabel_in, record_tick};
-use super::safety_config::{FILTER_CAPACITY, ResolvedSafety, SolverKind};
+use super::safety_config::{FILTER_CAPACITY, ResolvedSafety, SlungLoadBound, SolverKind};
 use crate::controllers::{AgentController, TickRecord, fill_record};
+
+/// What bounds a drone's commanded acceleration.
+#[derive(Clone, Copy, Debug)]
+enum AccelerationBound {
+    /// P4: the tilt and thrust polytope, the same at every tick
+    Fixed(InputPolytope<f64>),
+    /// P2: `U1 <= limit` through the gain `c / m` of the drone's attitude, and the tilt limit
+    SlungLoad { limits: SlungLoadBound, mass: f64 },
+}
+
+impl AccelerationBound {
+    /// `a` saturated the way P2's controller saturates itself before the filter sees it: the
+    /// specific thrust `a_z + g` into the polytope's floor and cap, then each horizontal axis into
+    /// the tilt pyramid at that thrust. Without it the QP's nearest point to a command beyond the
+    /// tilt raises the thrust to the cap (the pyramid's faces lean outwards) and the cables go slack.
+    fn saturate(&self, obs: &Observation<'_, f64>, a: Vec3<f64>) -> Vec3<f64> {
+        let Self::SlungLoad { limits: b, mass } = self else { return a };
+        let up = (a.z + b.gravity).clamp(
+            b.gravity * formation_core::safety::tilt_thrust_polytope::MIN_UPWARD_FRACTION,
+            tilt_cosine(&obs.own.attitude) * b.thrust_limit / mass,
+        );
+        let side = up * b.max_tilt.tan() / 2f64.sqrt();
+        Vec3::new(a.x.clamp(-side, side), a.y.clamp(-side, side), up - b.gravity)
+    }
+
+    /// The polytope of commanded accelerations at this observation.
+    fn at(&self, obs: &Observation<'_, f64>) -> InputPolytope<f64> {
+        match self {
+            Self::Fixed(p) => *p,
+            Self::SlungLoad { limits: b, mass } => {
+                let c = tilt_cosine(&obs.own.attitude);
+                // `resolve` checked the polytope exists down to c = 0.2; a non-finite attitude gives none
+                slung_load_polytope(b.gravity, b.max_tilt, b.thrust_limit / mass, c)
+                    .unwrap_or_else(InputPolytope::empty)
+            }
+        }
+    }
+}
 
 /// One tick's filter call, as the controller's hook sees it.
 struct CbfHook<'a> {
     filter: &'a mut CbfFilter<f64, FILTER_CAPACITY>,
-    bound: &'a InputPolytope<f64>,
+    bound: &'a AccelerationBound,
     solver: SolverKind,
     last: Option<(SafetyCommand<f64>, f64)>,
 }
 
-impl AccelerationFilter<f64> for CbfHook<'_> {
-    fn filter(&mut self, obs: &Observation<'_, f64>, desired: Vec3<f64>) -> Vec3<f64> {
+impl CbfHook<'_> {
+    /// The safe realised acceleration closest to `desired` inside `bound`, timed and kept for the record.
+    fn solve(&mut self, obs: &Observation<'_, f64>, desired: Vec3<f64>, bound: &InputPolytope<f64>) -> Vec3<f64> {
         let started = Instant::now();
-        let mut cmd = self.filter.filter_in(obs, desired, self.bound);
+        let mut cmd = self.filter.filter_in(obs, desired, bound);
         if self.solver == SolverKind::Clarabel {
-            clarabel_in(self.filter, &mut cmd, self.bound);
+            clarabel_in(self.filter, &mut cmd, bound);
         }
         self.last = Some((cmd, started.elapsed().as_secs_f64() * 1e6));
         cmd.acceleration
     }
 }
 
-/// A P4 controller whose desired acceleration is filtered.
+impl AccelerationFilter<f64> for CbfHook<'_> {
+    fn filter(&mut self, obs: &Observation<'_, f64>, desired: Vec3<f64>) -> Vec3<f64> {
+        let bound = self.bound.at(obs);
+        self.solve(obs, desired, &bound)
+    }
+
+    /// The barriers act on the realised `commanded + disturbance`; the bound, which concerns the
+    /// command, moves with the disturbance.
+    fn filter_disturbed(
+        &mut self,
+        obs: &Observation<'_, f64>,
+        commanded: Vec3<f64>,
+        disturbance: Vec3<f64>,
+    ) -> Option<Vec3<f64>> {
+        let bound = self.bound.at(obs).translated(&disturbance);
+        let nominal = self.bound.saturate(obs, commanded) + disturbance;
+        Some(self.solve(obs, nominal, &bound) - disturbance)
+    }
+}
+
+/// A P4 or P2 controller whose desired acceleration is filtered.
 pub struct FilteredQuadrotor<C> {
     inner: C,
     filter: CbfFilter<f64, FILTER_CAPACITY>,
-    bound: InputPolytope<f64>,
+    bound: AccelerationBound,
     agent: usize,
     mass: f64,
     solver: SolverKind,
@@ -44,7 +107,8 @@ pub struct FilteredQuadrotor<C> {
 }
 
 impl<C> FilteredQuadrotor<C> {
-    /// Wraps drone `agent`'s controller; `settings.quadrotor` holds the polytope (checked by `resolve`).
+    /// Wraps drone `agent`'s controller; `settings.quadrotor` holds P4's polytope, `settings.slung_load`
+    /// P2's limits (checked by `resolve`).
     pub fn new(
         inner: C,
         agent: usize,
@@ -54,7 +118,10 @@ impl<C> FilteredQuadrotor<C> {
         Ok(Self {
             inner,
             filter: CbfFilter::new(settings.params)?,
-            bound: settings.quadrotor.unwrap_or_else(InputPolytope::empty),
+            bound: match (settings.quadrotor, settings.slung_load) {
+                (_, Some(limits)) => AccelerationBound::SlungLoad { limits, mass },
+                (p, None) => AccelerationBound::Fixed(p.unwrap_or_else(InputPolytope::empty)),
+            },
             agent,
             mass,
             solver: settings.solver,
@@ -72,7 +139,8 @@ impl<C: FilteredTick<f64> + Send> AgentController for FilteredQuadrotor<C> {
         // no call when the controller refused a non-finite state (its hover command, flagged)
         if let Some((cmd, time_us)) = last {
             self.stats.filter_time_us.push(time_us);
-            // logged as forces `m a`, nominal and filtered (before the attitude loop), like the other plants
+            // logged as forces `m a`, nominal and filtered (before the attitude loop), like the other
+            // plants; on P2's plant the realised accelerations (the EDO's estimate included)
             let (nominal, filtered) = (cmd.nominal * self.mass, cmd.acceleration * self.mass);
             record_tick(&mut self.stats, self.agent, observation, &cmd, nominal, filtered, out);
         }

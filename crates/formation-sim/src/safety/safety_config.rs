@@ -109,6 +109,20 @@ pub struct ResolvedSafety {
     /// on `[plant.quadrotor]` under P4's controllers: the inner polytope of the accelerations
     /// the tilt and thrust limits reach (the same for every drone: thrust-to-weight is common)
     pub quadrotor: Option<InputPolytope<f64>>,
+    /// on `[plant.quadrotor_slung_load]` (P2's controller): the limits of its polytope, built per
+    /// tick from the drone's attitude and shifted by the EDO's estimate (docs/safety.md, "P2's slung load")
+    pub slung_load: Option<SlungLoadBound>,
+}
+
+/// P2's input limits as the filter bounds them: `U1 <= thrust_limit` and the tilt limit.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SlungLoadBound {
+    /// gravity [m/s^2]
+    pub gravity: f64,
+    /// the controller's largest roll or pitch reference `max_tilt_deg` [rad]
+    pub max_tilt: f64,
+    /// P2's tanh limit of `U1` (`input_limits[0]`) [N]
+    pub thrust_limit: f64,
 }
 
 /// The fixed-wing point mass's input, for filtering in inertial acceleration.
@@ -139,10 +153,15 @@ impl SafetyConfig {
             _ => None,
         };
         let quadrotor = quadrotor_bound(s)?;
+        let slung_load = slung_load_bound(s)?;
         let wind_axis = match (&s.plant, &s.controller) {
-            (PlantConfig::DoubleIntegrator(_) | PlantConfig::FixedWingLoadFactor(_) | PlantConfig::Quadrotor(_), _) => {
-                None
-            }
+            (
+                PlantConfig::DoubleIntegrator(_)
+                | PlantConfig::FixedWingLoadFactor(_)
+                | PlantConfig::Quadrotor(_)
+                | PlantConfig::QuadrotorSlungLoad(_),
+                _,
+            ) => None,
             (PlantConfig::FixedWingPointMass(plant), ControllerConfig::CollisionFreeFormation(c)) => {
                 Some(WindAxisBound {
                     airframe: plant.airframe(s.agents.first().map_or(1.0, |a| a.mass)),
@@ -162,7 +181,7 @@ impl SafetyConfig {
                 return Err(ConfigError::new(
                     "filter",
                     format!(
-                        "the CBF filter acts on inertial accelerations: it supports `[plant.double_integrator]`, `[plant.fixed_wing_point_mass]`, `[plant.fixed_wing_load_factor]` and `[plant.quadrotor]` (P4's controllers), not `{}` (docs/safety.md, \"Which plants\")",
+                        "the CBF filter acts on inertial accelerations: it supports `[plant.double_integrator]`, `[plant.fixed_wing_point_mass]`, `[plant.fixed_wing_load_factor]`, `[plant.quadrotor]` (P4's controllers) and `[plant.quadrotor_slung_load]`, not `{}` (docs/safety.md, \"Which plants\")",
                         s.plant.name()
                     ),
                 ));
@@ -183,6 +202,8 @@ impl SafetyConfig {
             None if thrust_load_bank.is_some() => 1.0,
             // quadrotors: the bound is the tilt and thrust polytope, not a force box
             None if quadrotor.is_some() => 1.0,
+            // P2's slung load: the bound is its U1 and tilt limits
+            None if slung_load.is_some() => 1.0,
             None => {
                 return Err(ConfigError::new(
                     "max_force",
@@ -199,6 +220,9 @@ impl SafetyConfig {
         let heaviest = s.agents.iter().map(|a| a.mass).fold(0.0, f64::max);
         let (neighbour, braking) = match &thrust_load_bank {
             None if quadrotor.is_some() => quadrotor_defaults(s),
+            None if slung_load.is_some() => {
+                slung_load.map_or((0.0, 0.0), |b| slung_load_defaults(&b, lightest, heaviest))
+            }
             None => (3f64.sqrt() * max_force / lightest, max_force / heaviest),
             Some(m) => {
                 // |a + g e_z| <= g n_max (normal) + T_max / m (path): a bound on any neighbour's
@@ -235,7 +259,15 @@ impl SafetyConfig {
             };
             ConfigError::new(key, e.to_string())
         })?;
-        Ok(Some(ResolvedSafety { params, max_force, solver: self.solver, wind_axis, thrust_load_bank, quadrotor }))
+        Ok(Some(ResolvedSafety {
+            params,
+            max_force,
+            solver: self.solver,
+            wind_axis,
+            thrust_load_bank,
+            quadrotor,
+            slung_load,
+        }))
     }
 }
 
@@ -276,12 +308,49 @@ fn quadrotor_bound(s: &Scenario) -> Result<Option<InputPolytope<f64>>, ConfigErr
                 c.name()
             ),
         )),
-        (PlantConfig::QuadrotorSlungLoad(_), _) => Err(ConfigError::new(
-            "filter",
-            "`[plant.quadrotor_slung_load]` is not served by the CBF filter: P2's transport controller computes its thrust from the cable tensions and the load's dynamics, with no desired-acceleration hook for the filter (docs/safety.md)",
-        )),
         _ => Ok(None),
     }
+}
+
+/// P2's limits for the filter on `[plant.quadrotor_slung_load]` (docs/safety.md, "P2's slung load"):
+/// the thrust limit must hold every drone's weight at the controller's least tilt cosine 0.2.
+fn slung_load_bound(s: &Scenario) -> Result<Option<SlungLoadBound>, ConfigError> {
+    let PlantConfig::QuadrotorSlungLoad(plant) = &s.plant else { return Ok(None) };
+    let ControllerConfig::SlungLoadTransport(c) = &s.controller else {
+        return Err(ConfigError::new(
+            "filter",
+            format!(
+                "on `[plant.quadrotor_slung_load]` the CBF filter acts on the desired acceleration of P2's transport controller: it needs `[controller.slung_load_transport]`, not `{}`",
+                s.controller.name()
+            ),
+        ));
+    };
+    let b = SlungLoadBound {
+        gravity: plant.gravity,
+        max_tilt: c.max_tilt_deg.to_radians(),
+        thrust_limit: plant.input_limits[0],
+    };
+    let heaviest = s.agents.iter().map(|a| a.mass).fold(0.0, f64::max);
+    let least = formation_core::safety::slung_load_polytope(b.gravity, b.max_tilt, b.thrust_limit / heaviest, 0.2);
+    if least.is_none() {
+        return Err(ConfigError::new(
+            "filter",
+            format!(
+                "on `[plant.quadrotor_slung_load]` the filter needs `max_tilt_deg` in (0, 90) and `input_limits[0]` = {} N above the heaviest drone's weight {:.3} N",
+                b.thrust_limit,
+                heaviest * b.gravity
+            ),
+        ));
+    }
+    Ok(Some(b))
+}
+
+/// Defaults on P2's plant: a neighbour accelerates at most `limit_u1 / m + g` (thrust and gravity;
+/// the cable tension is not in it); each drone brakes at the level polytope's inradius.
+fn slung_load_defaults(b: &SlungLoadBound, lightest: f64, heaviest: f64) -> (f64, f64) {
+    let braking =
+        formation_core::safety::slung_load_braking_acceleration(b.gravity, b.max_tilt, b.thrust_limit / heaviest);
+    (b.thrust_limit / lightest + b.gravity, braking.unwrap_or(0.0))
 }
 
 /// Defaults on the quadrotor: a neighbour accelerates at most `T/m + g` (thrust and gravity);

@@ -192,6 +192,11 @@ impl SlungLoadTransportConfig {
 
     /// Agent `i`'s controller, after the checks across plant, agents and envelopes.
     pub fn build(&self, s: &Scenario, i: usize) -> Result<Box<dyn AgentController>, ConfigError> {
+        Ok(Box::new(self.controller(s, i)?))
+    }
+
+    /// Agent `i`'s core controller (what `build` boxes; the safety filter wraps it), checked.
+    pub fn controller(&self, s: &Scenario, i: usize) -> Result<SlungLoadTransport<f64>, ConfigError> {
         let PlantConfig::QuadrotorSlungLoad(plant) = &s.plant else {
             return Err(ConfigError::new(
                 "plant",
@@ -207,14 +212,13 @@ impl SlungLoadTransportConfig {
         if self.envelope != EnvelopeChoice::None {
             self.check_initial_error(s, i)?;
         }
-        let ctrl = SlungLoadTransport::new(params).map_err(|e| match e.parameter() {
+        SlungLoadTransport::new(params).map_err(|e| match e.parameter() {
             "mass" => ConfigError::new(format!("agents[{i}].mass"), e.to_string()),
             "inertia_x" | "inertia_y" | "inertia_z" | "arm_length" | "gravity" | "limit_u1" | "limit_u2"
             | "limit_u3" | "limit_u4" => ConfigError::new("plant.quadrotor_slung_load", e.to_string()),
             "offset" => ConfigError::new(format!("agents[{i}].formation_offset"), e.to_string()),
             _ => ConfigError::new(format!("{key}.{}", key_of(&e)), e.to_string()),
-        })?;
-        Ok(Box::new(ctrl))
+        })
     }
 
     /// `e(0) = zeta_l^d(0) + delta_i - zeta_i(0)` must lie inside its envelope on every axis.
