@@ -57,11 +57,14 @@ fn plants_without_an_inertial_force_input_are_refused() {
     assert!(
         Scenario::from_toml(&format!("{p4}\n[safety]\nfilter = \"cbf\"\nsafety_distance = 1.0\n"), "<safety>").is_ok()
     );
-    // P2's slung-load plant stays refused, saying why
+    // P2's slung-load plant is filtered since the P2 case; a U1 limit below a drone's weight is refused
     let p2 = std::fs::read_to_string(common::scenario_path("p2_slung_load_transport")).expect("shipped");
-    let (key, _, message) = refused(&format!("{p2}\n[safety]\nfilter = \"cbf\"\nsafety_distance = 1.0\n"));
+    let section = "\n[safety]\nfilter = \"cbf\"\nsafety_distance = 1.0\n";
+    assert!(Scenario::from_toml(&format!("{p2}{section}"), "<safety>").is_ok());
+    let weak = p2.replace("input_limits = [60.0, 15.0, 15.0, 1.0]", "input_limits = [15.0, 15.0, 15.0, 1.0]");
+    let (key, _, message) = refused(&format!("{weak}{section}"));
     assert_eq!(key, "safety.filter");
-    assert!(message.contains("quadrotor_slung_load"), "{message}");
+    assert!(message.contains("input_limits[0]") && message.contains("quadrotor_slung_load"), "{message}");
     // P0's fixed-wing point mass is filtered in inertial acceleration since issue 10 item 2a
     let p0 = std::fs::read_to_string(common::scenario_path("p0_collision_free_formation")).expect("shipped");
     assert!(Scenario::from_toml(&format!("{p0}\n[safety]\nfilter = \"cbf\"\n"), "<safety>").is_ok());
