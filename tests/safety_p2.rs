@@ -44,21 +44,6 @@ struct Run {
     diverged: Option<String>,
 }
 
-fn closest(sim: &Simulation, n: usize) -> f64 {
-    let mut d = f64::INFINITY;
-    for i in 0..n {
-        for j in i + 1..n {
-            d = d.min((sim.own_state(i).position - sim.own_state(j).position).norm());
-        }
-    }
-    d
-}
-
-fn term(sim: &Simulation, i: usize, name: &str) -> Option<Vec3<f64>> {
-    let r = sim.tick_record(i);
-    r.names.iter().position(|n| *n == name).map(|k| Vec3::from(r.terms[k]))
-}
-
 fn run(label: &str) -> Run {
     let s = scenario(label);
     let PlantConfig::QuadrotorSlungLoad(plant) = &s.plant else { panic!("the case runs on P2's plant") };
@@ -68,7 +53,7 @@ fn run(label: &str) -> Run {
     let slots: Vec<Vec3<f64>> = s.agents.iter().map(|a| a.offset() + Vec3::from(plant.load.position)).collect();
     let mut sim = Simulation::new(s, "<p2>", RunOptions::default()).expect("builds");
     let mut r = Run {
-        closest: closest(&sim, n),
+        closest: common::closest_pair(&sim, n),
         filtered: 0,
         u1_max_ratio: 0.0,
         u1_min: f64::INFINITY,
@@ -88,20 +73,20 @@ fn run(label: &str) -> Run {
             break;
         }
         for i in 0..n {
-            let u1 = term(&sim, i, "inputs_u1_u2_u3").expect("P2's terms").x;
+            let u1 = common::tick_term(&sim, i, "inputs_u1_u2_u3").expect("P2's terms").x;
             r.u1_max_ratio = r.u1_max_ratio.max(u1 / limit);
             r.u1_min = r.u1_min.min(u1);
-            let reference = term(&sim, i, "attitude_reference").expect("P2's terms");
+            let reference = common::tick_term(&sim, i, "attitude_reference").expect("P2's terms");
             if reference.x.abs().max(reference.y.abs()) >= tilt * (1.0 - 1e-9) {
                 r.tilt_clamped += 1;
             }
-            let Some(f) = term(&sim, i, "safety_filtered_force") else { continue };
+            let Some(f) = common::tick_term(&sim, i, "safety_filtered_force") else { continue };
             r.filtered += 1;
-            let d_hat = term(&sim, i, "disturbance_estimate").expect("P2's terms") / masses[i];
+            let d_hat = common::tick_term(&sim, i, "disturbance_estimate").expect("P2's terms") / masses[i];
             let bound = slung_load_polytope(g, tilt, limit / masses[i], tilt_cosine(&attitudes[i])).expect("valid");
             r.worst_polytope_excess = r.worst_polytope_excess.max(bound.translated(&d_hat).violation(&(f / masses[i])));
         }
-        r.closest = r.closest.min(closest(&sim, n));
+        r.closest = r.closest.min(common::closest_pair(&sim, n));
     }
     r.final_slot_error = (0..n).map(|i| (sim.own_state(i).position - slots[i]).norm()).fold(0.0, f64::max);
     if r.diverged.is_some() {

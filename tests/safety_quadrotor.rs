@@ -33,21 +33,6 @@ struct Run {
     infeasible: usize,
 }
 
-fn closest(sim: &Simulation, n: usize) -> f64 {
-    let mut d = f64::INFINITY;
-    for i in 0..n {
-        for j in i + 1..n {
-            d = d.min((sim.own_state(i).position - sim.own_state(j).position).norm());
-        }
-    }
-    d
-}
-
-fn term(sim: &Simulation, i: usize, name: &str) -> Option<Vec3<f64>> {
-    let r = sim.tick_record(i);
-    r.names.iter().position(|n| *n == name).map(|k| Vec3::from(r.terms[k]))
-}
-
 fn run(label: &str) -> Run {
     let s = scenario(label);
     let PlantConfig::Quadrotor(q) = &s.plant else { panic!("the case runs on the quadrotor") };
@@ -63,7 +48,7 @@ fn run(label: &str) -> Run {
         let before: Vec<Vec3<f64>> = (0..n).map(|i| sim.own_state(i).velocity).collect();
         sim.step().expect("steps");
         for i in 0..n {
-            let Some(f) = term(&sim, i, "safety_filtered_force") else { continue };
+            let Some(f) = common::tick_term(&sim, i, "safety_filtered_force") else { continue };
             let a = f / masses[i];
             excess = excess.max(bound.violation(&a));
             let realised = (sim.own_state(i).velocity - before[i]) / dt;
@@ -72,7 +57,7 @@ fn run(label: &str) -> Run {
             lag_sum += lag;
             lag_n += 1;
         }
-        near = near.min(closest(&sim, n));
+        near = near.min(common::closest_pair(&sim, n));
     }
     let final_slot_error = (0..n).map(|i| (sim.own_state(i).position - slots[i]).norm()).fold(0.0, f64::max);
     let summary = sim.finish().expect("finishes");

@@ -26,6 +26,23 @@ pub fn run(scenario: Scenario, log: Option<PathBuf>) -> Summary {
     sim.finish().unwrap_or_else(|e| panic!("{e}"))
 }
 
+/// Closest distance between any two of the first `n` drones right now [m].
+pub fn closest_pair(sim: &Simulation, n: usize) -> f64 {
+    let mut d = f64::INFINITY;
+    for i in 0..n {
+        for j in i + 1..n {
+            d = d.min((sim.own_state(i).position - sim.own_state(j).position).norm());
+        }
+    }
+    d
+}
+
+/// Drone `i`'s breakdown term `name` of the last tick, if it logged one.
+pub fn tick_term(sim: &Simulation, i: usize, name: &str) -> Option<formation_core::Vec3<f64>> {
+    let r = sim.tick_record(i);
+    r.names.iter().position(|n| *n == name).map(|k| formation_core::Vec3::from(r.terms[k]))
+}
+
 /// P2's own report figures, in the order of the page.
 pub const P2_FIGURES: [&str; 12] = [
     "p2-load-3d",
