@@ -17,6 +17,8 @@ use super::safety_config::{FILTER_CAPACITY, ResolvedSafety, SlungLoadBound, Solv
 use crate::controllers::{AgentController, TickRecord, fill_record};
 
 /// What bounds a drone's commanded acceleration.
+// one per drone, built once and never moved in a tick: the size difference does not matter
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Copy, Debug)]
 enum AccelerationBound {
     /// P4: the tilt and thrust polytope, the same at every tick
