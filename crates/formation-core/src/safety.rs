@@ -3,9 +3,11 @@
 //! to the nominal one (docs/safety.md).
 
 pub mod acceleration_filter;
+pub mod attitude_lag_margin;
 pub mod barrier_constraint;
 pub mod braking_barrier;
 pub mod cbf_filter;
+pub mod deadlock_perturbation;
 pub mod half_space_qp;
 pub mod input_polytope;
 pub mod thrust_load_bank_acceleration;
@@ -13,9 +15,11 @@ pub mod tilt_thrust_polytope;
 pub mod wind_axis_acceleration;
 
 pub use acceleration_filter::{AccelerationFilter, FilteredTick, Unfiltered};
+pub use attitude_lag_margin::{OwnMotionMargin, attitude_lag_margin, realised_acceleration, thrust_axis};
 pub use barrier_constraint::{BarrierConstraint, EcbfGains, RelativeReading, barrier_constraint};
 pub use braking_barrier::{box_braking_acceleration, braking_barrier_constraint};
 pub use cbf_filter::{BarrierKind, CbfFilter, CbfFilterParams, InfeasibleFallback, SafetyCommand, SafetyStatus};
+pub use deadlock_perturbation::RightHandRule;
 pub use half_space_qp::{HalfSpaces, MAX_VARS, QpSolution, QpStatus};
 pub use input_polytope::{InputPolytope, MAX_BOUND_ROWS};
 pub use thrust_load_bank_acceleration::thrust_load_bank_polytope;

@@ -52,14 +52,14 @@ fn build_filtered_quadrotor(
                 .params(i, s.agents.len(), air)
                 .and_then(CascadePid::<f64, DELAY_CAPACITY>::new)
                 .map_err(|e| p4_param_error(s, i, e))?;
-            Ok(Box::new(FilteredQuadrotor::new(ctrl, i, mass, settings).map_err(wrap_error)?))
+            Ok(Box::new(FilteredQuadrotor::new(ctrl, i, mass, air.gravity, settings).map_err(wrap_error)?))
         }
         ControllerConfig::DelaySynchronization(c) => {
             let ctrl = c
                 .params(i, s.agents.len(), air)
                 .and_then(DelaySynchronization::<f64, DELAY_CAPACITY>::new)
                 .map_err(|e| p4_param_error(s, i, e))?;
-            Ok(Box::new(FilteredQuadrotor::new(ctrl, i, mass, settings).map_err(wrap_error)?))
+            Ok(Box::new(FilteredQuadrotor::new(ctrl, i, mass, air.gravity, settings).map_err(wrap_error)?))
         }
         // `SafetyConfig::resolve` sets `quadrotor` only for these two
         other => Err(ConfigError::new("safety.filter", format!("no quadrotor filter for `{}`", other.name()))),

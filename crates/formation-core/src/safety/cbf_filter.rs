@@ -16,6 +16,7 @@ use crate::error::{ParamError, non_negative, positive};
 use crate::math::{Vec3, clamp, cst, is_finite3};
 use crate::observation::Observation;
 use crate::real::Real;
+use crate::safety::attitude_lag_margin::OwnMotionMargin;
 use crate::safety::barrier_constraint::{BarrierConstraint, EcbfGains, RelativeReading, barrier_constraint};
 use crate::safety::braking_barrier::braking_barrier_constraint;
 use crate::safety::half_space_qp::{HalfSpaces, MAX_VARS, QpStatus};
@@ -260,6 +261,20 @@ impl<T: Real, const M: usize> CbfFilter<T, M> {
         nominal: Vec3<T>,
         bound: &InputPolytope<T>,
     ) -> SafetyCommand<T> {
+        self.filter_in_with_margin(obs, nominal, bound, OwnMotionMargin::zero())
+    }
+
+    /// [`Self::filter_in`] with a margin for the drone's own motion (e.g. the attitude lag,
+    /// `attitude_lag_margin`): every reading is taken closer by `own.position` and closing
+    /// faster by `own.velocity`, divided by the share for a pair (the drone covers its own
+    /// uncertainty alone; the neighbour covers its own likewise).
+    pub fn filter_in_with_margin(
+        &mut self,
+        obs: &Observation<'_, T>,
+        nominal: Vec3<T>,
+        bound: &InputPolytope<T>,
+        own_margin: OwnMotionMargin<T>,
+    ) -> SafetyCommand<T> {
         let mut non_finite = false;
         let nominal = if is_finite3(&nominal) {
             nominal
@@ -275,12 +290,16 @@ impl<T: Real, const M: usize> CbfFilter<T, M> {
         let mut dropped = 0u16;
         let mut built = 0u16;
         let p = self.params;
+        let finite_or_zero = |x: T| if x.is_finite() && x > T::zero() { x } else { T::zero() };
+        // the own margin, all of it in this drone's share of a pair and all of an obstacle's
+        let (own_p, own_v) = (finite_or_zero(own_margin.position), finite_or_zero(own_margin.velocity));
+        let (pair_p, pair_v) = (own_p / p.share, own_v / p.share);
         for s in obs.sensed {
             let reading = RelativeReading {
                 position: s.relative_position,
                 velocity: s.relative_velocity,
-                position_error: T::zero(),
-                velocity_error: T::zero(),
+                position_error: pair_p,
+                velocity_error: pair_v,
             };
             non_finite |= !self.add(&reading, p.safety_distance, true, &nominal, &mut built, &mut dropped);
         }
@@ -295,8 +314,8 @@ impl<T: Real, const M: usize> CbfFilter<T, M> {
             let reading = RelativeReading {
                 position: own.position - (m.position + m.velocity * age),
                 velocity: own.velocity - m.velocity,
-                position_error: a_max * age * age * cst(0.5),
-                velocity_error: a_max * age,
+                position_error: a_max * age * age * cst(0.5) + pair_p,
+                velocity_error: a_max * age + pair_v,
             };
             non_finite |= !self.add(&reading, p.safety_distance, true, &nominal, &mut built, &mut dropped);
         }
@@ -317,8 +336,8 @@ impl<T: Real, const M: usize> CbfFilter<T, M> {
             let reading = RelativeReading {
                 position: o.normal * (r / nn),
                 velocity: own.velocity,
-                position_error: r - o.distance,
-                velocity_error: T::zero(),
+                position_error: r - o.distance + own_p,
+                velocity_error: own_v,
             };
             non_finite |= !self.add(&reading, p.obstacle_clearance, false, &nominal, &mut built, &mut dropped);
         }

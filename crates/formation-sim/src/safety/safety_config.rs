@@ -1,6 +1,6 @@
 //! The `[safety]` section: the CBF safety filter around every drone's controller.
 
-use formation_core::safety::{BarrierKind, CbfFilterParams, InfeasibleFallback, InputPolytope};
+use formation_core::safety::{BarrierKind, CbfFilterParams, InfeasibleFallback, InputPolytope, RightHandRule};
 use serde::{Deserialize, Serialize};
 
 use formation_core::control::SaturationScope;
@@ -76,6 +76,31 @@ pub struct SafetyConfig {
     /// [m/s^2]; default: `max_force` over the heaviest drone's mass
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub braking_acceleration: Option<f64>,
+    /// quadrotors: lower every barrier by what the attitude loop's lag can cost
+    /// (`attitude_lag_margin`, docs/safety.md "The attitude-lag margin"); default off
+    #[serde(default, skip_serializing_if = "is_false")]
+    pub attitude_lag_margin: bool,
+    /// quadrotors: right-hand-rule bias added to the nominal acceleration of a drone the
+    /// filter holds up [m/s^2] (`deadlock_perturbation`); 0 (default): off
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub deadlock_bias: f64,
+    /// quadrotors: progress along the nominal direction below which a filtered drone counts
+    /// as stalled, for `deadlock_bias` [m/s]
+    #[serde(default = "stall_speed", skip_serializing_if = "is_default_stall_speed")]
+    pub deadlock_stall_speed: f64,
+}
+
+fn is_false(b: &bool) -> bool {
+    !*b
+}
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
+}
+fn stall_speed() -> f64 {
+    0.5
+}
+fn is_default_stall_speed(x: &f64) -> bool {
+    *x == stall_speed()
 }
 
 fn one() -> f64 {
@@ -109,6 +134,11 @@ pub struct ResolvedSafety {
     /// on `[plant.quadrotor]` under P4's controllers: the inner polytope of the accelerations
     /// the tilt and thrust limits reach (the same for every drone: thrust-to-weight is common)
     pub quadrotor: Option<InputPolytope<f64>>,
+    /// on the quadrotor with `attitude_lag_margin`: the attitude loop's time constant
+    /// `1 / angle_gain` (the slower of roll and pitch) [s]
+    pub attitude_lag_time_constant: Option<f64>,
+    /// on the quadrotor with `deadlock_bias > 0`: the right-hand rule
+    pub deadlock: Option<RightHandRule<f64>>,
 }
 
 /// The fixed-wing point mass's input, for filtering in inertial acceleration.
@@ -235,7 +265,67 @@ impl SafetyConfig {
             };
             ConfigError::new(key, e.to_string())
         })?;
-        Ok(Some(ResolvedSafety { params, max_force, solver: self.solver, wind_axis, thrust_load_bank, quadrotor }))
+        let (attitude_lag_time_constant, deadlock) = self.quadrotor_extras(s, quadrotor.is_some())?;
+        Ok(Some(ResolvedSafety {
+            params,
+            max_force,
+            solver: self.solver,
+            wind_axis,
+            thrust_load_bank,
+            quadrotor,
+            attitude_lag_time_constant,
+            deadlock,
+        }))
+    }
+
+    /// The attitude-lag margin's time constant and the deadlock rule, quadrotors only.
+    fn quadrotor_extras(
+        &self,
+        s: &Scenario,
+        on_quadrotor: bool,
+    ) -> Result<(Option<f64>, Option<RightHandRule<f64>>), ConfigError> {
+        let only_quadrotor = |key: &str| {
+            ConfigError::new(
+                key,
+                format!(
+                    "`{key}` acts on P4's quadrotor controllers (`[plant.quadrotor]`), not on `{}`",
+                    s.plant.name()
+                ),
+            )
+        };
+        let lag = if self.attitude_lag_margin {
+            if !on_quadrotor {
+                return Err(only_quadrotor("attitude_lag_margin"));
+            }
+            let gain = match &s.controller {
+                ControllerConfig::CascadePid(c) => c.attitude.angle_gain,
+                ControllerConfig::DelaySynchronization(c) => c.attitude.angle_gain,
+                _ => return Err(only_quadrotor("attitude_lag_margin")),
+            };
+            let k = gain[0].min(gain[1]);
+            if !(k.is_finite() && k > 0.0) {
+                return Err(ConfigError::new(
+                    "attitude_lag_margin",
+                    format!("needs a positive roll and pitch `attitude.angle_gain` (the loop's rate), got {k}"),
+                ));
+            }
+            Some(1.0 / k)
+        } else {
+            None
+        };
+        let deadlock = if self.deadlock_bias != 0.0 {
+            if !on_quadrotor {
+                return Err(only_quadrotor("deadlock_bias"));
+            }
+            let rule = RightHandRule::new(self.deadlock_bias, self.deadlock_stall_speed)
+                .map_err(|e| ConfigError::new(e.parameter(), format!("must be finite and non-negative ({e})")))?;
+            Some(rule)
+        } else {
+            RightHandRule::new(0.0, self.deadlock_stall_speed)
+                .map_err(|e| ConfigError::new(e.parameter(), format!("must be finite and non-negative ({e})")))?;
+            None
+        };
+        Ok((lag, deadlock))
     }
 }
 
