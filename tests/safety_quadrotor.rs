@@ -16,8 +16,11 @@ use formation_sim::{RunOptions, Scenario, Simulation};
 
 const D: f64 = 1.0;
 
-fn scenario(label: &str) -> Scenario {
-    common::load("safety_quadrotor_crossing").variant(label).expect("shipped variant")
+const CROSSING: &str = "safety_quadrotor_crossing";
+const SYNCHRONISATION: &str = "safety_p4_delay_synchronization";
+
+fn scenario(file: &str, label: &str) -> Scenario {
+    common::load(file).variant(label).expect("shipped variant")
 }
 
 /// What one run shows.
@@ -49,7 +52,11 @@ fn term(sim: &Simulation, i: usize, name: &str) -> Option<Vec3<f64>> {
 }
 
 fn run(label: &str) -> Run {
-    let s = scenario(label);
+    run_in(CROSSING, label)
+}
+
+fn run_in(file: &str, label: &str) -> Run {
+    let s = scenario(file, label);
     let PlantConfig::Quadrotor(q) = &s.plant else { panic!("the case runs on the quadrotor") };
     let bound = tilt_thrust_polytope(q.gravity, 35f64.to_radians(), q.thrust_to_weight * q.gravity).expect("valid");
     let n = s.agents.len();
@@ -86,7 +93,7 @@ fn run(label: &str) -> Run {
         infeasible,
     };
     eprintln!(
-        "{label}: closest {:.4} m, polytope excess {:.3e} m/s^2, |a_realised - a_filtered| max {:.3} mean {:.3} m/s^2, \
+        "{file} {label}: closest {:.4} m, polytope excess {:.3e} m/s^2, |a_realised - a_filtered| max {:.3} mean {:.3} m/s^2, \
          worst final slot error {:.3} m, infeasible drone-ticks {}",
         r.closest, r.worst_polytope_excess, r.lag_max, r.lag_mean, r.final_slot_error, r.infeasible
     );
@@ -133,4 +140,54 @@ fn with_a_slower_attitude_loop_the_lag_defeats_the_braking_barrier_but_not_the_e
     assert!(exponential.closest >= D * (1.0 - 1e-3), "closest approach {} m < D = {D} m", exponential.closest);
     assert_eq!(exponential.infeasible, 0);
     assert!(braking.lag_mean > 0.0 && exponential.lag_mean > 0.0);
+}
+
+#[test]
+fn the_attitude_lag_margin_keeps_d_with_the_slow_attitude_loop_at_the_price_of_infeasible_ticks() {
+    // measured facts (docs/safety.md, "The attitude-lag margin"): the slow-attitude runs above
+    // with `attitude_lag_margin = true`, nothing else changed
+    for label in ["cbf_braking_slow_attitude_lag_margin", "cbf_exponential_slow_attitude_lag_margin"] {
+        let r = run(label);
+        assert!(r.worst_polytope_excess <= 1e-9, "{label}: {}", r.worst_polytope_excess);
+        assert!(r.closest >= D, "{label}: closest approach {} m < D = {D} m with the margin", r.closest);
+        // the margin is reactive (the gap now, not the next turn of the command): it makes the
+        // QP infeasible on some ticks, the slack fallback then runs (counted, not hidden)
+        assert!(r.infeasible > 0, "{label}: no longer infeasible: update docs/safety.md");
+    }
+}
+
+#[test]
+fn the_right_hand_rule_resolves_the_symmetric_deadlock_and_keeps_d() {
+    // measured facts (docs/safety.md, "The symmetric deadlock"): without the bias both
+    // barriers end 10.7 m from the slots (asserted above); with it the braking barrier's
+    // drones get within 1.9 m in 12 s, the exponential barrier's only within 6.8 m
+    for (label, reached) in [("cbf_braking_right_hand", 2.5), ("cbf_exponential_right_hand", 9.0)] {
+        let r = run(label);
+        assert!(r.worst_polytope_excess <= 1e-9, "{label}: {}", r.worst_polytope_excess);
+        assert!(r.closest >= D * (1.0 - 1e-3), "{label}: closest approach {} m < D = {D} m", r.closest);
+        assert_eq!(r.infeasible, 0, "{label}");
+        assert!(r.final_slot_error < reached, "{label}: {} m from a slot at the end", r.final_slot_error);
+    }
+}
+
+#[test]
+fn behind_the_filter_p4s_synchronisation_law_keeps_d_where_alone_it_collides() {
+    // safety_p4_delay_synchronization: three drones under P4's law with its 0.5 s loop delay
+    // (compensated) meet at the centre
+    let alone = run_in(SYNCHRONISATION, "sync_only");
+    assert!(alone.closest < D, "the law alone now keeps D ({} m): update docs/safety.md", alone.closest);
+    assert!(alone.final_slot_error < 0.5, "the law alone reaches its slots: {} m off", alone.final_slot_error);
+    for label in ["cbf_braking", "cbf_exponential", "cbf_braking_right_hand"] {
+        let r = run_in(SYNCHRONISATION, label);
+        assert!(r.worst_polytope_excess <= 1e-9, "{label}: {}", r.worst_polytope_excess);
+        assert!(r.closest >= D * (1.0 - 1e-3), "{label}: closest approach {} m < D = {D} m", r.closest);
+        assert_eq!(r.infeasible, 0, "{label}");
+        // the three-way meeting deadlocks behind the filter (4.8 m from the slots at the end);
+        // the right-hand rule resolves it (0.14 m)
+        if label == "cbf_braking_right_hand" {
+            assert!(r.final_slot_error < 0.5, "{label}: {} m from a slot", r.final_slot_error);
+        } else {
+            assert!(r.final_slot_error > 3.0, "{label}: no longer deadlocked: update docs/safety.md");
+        }
+    }
 }
