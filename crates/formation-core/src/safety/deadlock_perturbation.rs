@@ -37,7 +37,7 @@ impl<T: Real> RightHandRule<T> {
         }
         let horizontal = Vec3::new(nominal.x, nominal.y, T::zero());
         let size = horizontal.norm();
-        if !(size > T::default_epsilon()) {
+        if size <= T::default_epsilon() {
             return nominal;
         }
         let d = horizontal / size;
