@@ -313,16 +313,15 @@ impl SafetyConfig {
         } else {
             None
         };
-        let deadlock = if self.deadlock_bias != 0.0 {
+        // both keys checked even when off, so a bad stall speed is refused where it is written
+        let rule = RightHandRule::new(self.deadlock_bias, self.deadlock_stall_speed)
+            .map_err(|e| ConfigError::new(e.parameter(), format!("must be finite and non-negative ({e})")))?;
+        let deadlock = if self.deadlock_bias > 0.0 {
             if !on_quadrotor {
                 return Err(only_quadrotor("deadlock_bias"));
             }
-            let rule = RightHandRule::new(self.deadlock_bias, self.deadlock_stall_speed)
-                .map_err(|e| ConfigError::new(e.parameter(), format!("must be finite and non-negative ({e})")))?;
             Some(rule)
         } else {
-            RightHandRule::new(0.0, self.deadlock_stall_speed)
-                .map_err(|e| ConfigError::new(e.parameter(), format!("must be finite and non-negative ({e})")))?;
             None
         };
         Ok((lag, deadlock))
