@@ -53,21 +53,26 @@ fn build_filtered_quadrotor(
         |e: formation_core::ParamError| ConfigError::new(format!("safety.{}", e.parameter()), e.to_string());
     match &s.controller {
         ControllerConfig::CascadePid(c) => {
+            let air = quadrotor_airframe(s, i)?;
             let ctrl = c
-                .params(i, s.agents.len(), quadrotor_airframe(s, i)?)
+                .params(i, s.agents.len(), air)
                 .and_then(CascadePid::<f64, DELAY_CAPACITY>::new)
                 .map_err(|e| p4_param_error(s, i, e))?;
-            Ok(Box::new(FilteredQuadrotor::new(ctrl, i, mass, settings).map_err(wrap_error)?))
+            Ok(Box::new(FilteredQuadrotor::new(ctrl, i, mass, air.gravity, settings).map_err(wrap_error)?))
         }
         ControllerConfig::DelaySynchronization(c) => {
+            let air = quadrotor_airframe(s, i)?;
             let ctrl = c
-                .params(i, s.agents.len(), quadrotor_airframe(s, i)?)
+                .params(i, s.agents.len(), air)
                 .and_then(DelaySynchronization::<f64, DELAY_CAPACITY>::new)
                 .map_err(|e| p4_param_error(s, i, e))?;
-            Ok(Box::new(FilteredQuadrotor::new(ctrl, i, mass, settings).map_err(wrap_error)?))
+            Ok(Box::new(FilteredQuadrotor::new(ctrl, i, mass, air.gravity, settings).map_err(wrap_error)?))
         }
         ControllerConfig::SlungLoadTransport(c) => {
-            Ok(Box::new(FilteredQuadrotor::new(c.controller(s, i)?, i, mass, settings).map_err(wrap_error)?))
+            // `resolve` sets `slung_load` for this controller; the gravity only serves the lag margin,
+            // which is refused on this plant
+            let gravity = settings.slung_load.map_or(0.0, |b| b.gravity);
+            Ok(Box::new(FilteredQuadrotor::new(c.controller(s, i)?, i, mass, gravity, settings).map_err(wrap_error)?))
         }
         // `SafetyConfig::resolve` sets `quadrotor` or `slung_load` only for these three
         other => Err(ConfigError::new("safety.filter", format!("no quadrotor filter for `{}`", other.name()))),
