@@ -40,21 +40,6 @@ struct Run {
     filtered_ticks: usize,
 }
 
-fn closest(sim: &Simulation, n: usize) -> f64 {
-    let mut d = f64::INFINITY;
-    for i in 0..n {
-        for j in i + 1..n {
-            d = d.min((sim.own_state(i).position - sim.own_state(j).position).norm());
-        }
-    }
-    d
-}
-
-fn term(sim: &Simulation, i: usize, name: &str) -> Option<Vec3<f64>> {
-    let r = sim.tick_record(i);
-    r.names.iter().position(|n| *n == name).map(|k| Vec3::from(r.terms[k]))
-}
-
 /// How far command `u` from state `(V, chi, gamma)` goes beyond Table 1 (0 when within):
 /// the targets' ranges and the rates the plant's lags would ask for.
 fn limit_excess(l: &KinematicLimits<f64>, v: f64, chi: f64, gamma: f64, u: Vec3<f64>) -> f64 {
@@ -94,25 +79,25 @@ fn run(label: &str) -> Run {
         let before: Vec<_> = (0..n).map(|i| sim.own_state(i)).collect();
         sim.step().expect("steps");
         for (i, own) in before.iter().enumerate() {
-            let u = term(&sim, i, "command").expect("P1's command");
+            let u = common::tick_term(&sim, i, "command").expect("P1's command");
             let (v, gamma, chi) = (own.velocity.norm(), own.attitude.y, own.attitude.z);
             r.worst_limit_excess = r.worst_limit_excess.max(limit_excess(&limits, v, chi, gamma, u));
-            let Some(f) = term(&sim, i, "safety_filtered_force") else { continue };
+            let Some(f) = common::tick_term(&sim, i, "safety_filtered_force") else { continue };
             r.filtered_ticks += 1;
             let a = f / masses[i];
             let bound = speed_heading_path_polytope(&limits, own).expect("a box at every state of the run");
             r.worst_box_excess = r.worst_box_excess.max(bound.violation(&a));
-            let realised_model = term(&sim, i, "realised").expect("P1's realised term");
+            let realised_model = common::tick_term(&sim, i, "realised").expect("P1's realised term");
             r.worst_inversion_cut = r.worst_inversion_cut.max((realised_model - a).norm());
             let realised = (sim.own_state(i).velocity - own.velocity) / dt;
             let lag = (realised - a).norm();
             r.lag_max = r.lag_max.max(lag);
             lag_sum += lag;
         }
-        r.closest = r.closest.min(closest(&sim, n));
+        r.closest = r.closest.min(common::closest_pair(&sim, n));
     }
     r.final_error =
-        (0..n).map(|i| term(&sim, i, "position_error").map_or(f64::INFINITY, |e| e.norm())).fold(0.0, f64::max);
+        (0..n).map(|i| common::tick_term(&sim, i, "position_error").map_or(f64::INFINITY, |e| e.norm())).fold(0.0, f64::max);
     let summary = sim.finish().expect("finishes");
     r.infeasible = summary.safety.as_ref().map_or(0, |s| s.infeasible_events);
     if r.filtered_ticks > 0 {
