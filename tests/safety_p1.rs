@@ -96,8 +96,9 @@ fn run(label: &str) -> Run {
         }
         r.closest = r.closest.min(common::closest_pair(&sim, n));
     }
-    r.final_error =
-        (0..n).map(|i| common::tick_term(&sim, i, "position_error").map_or(f64::INFINITY, |e| e.norm())).fold(0.0, f64::max);
+    r.final_error = (0..n)
+        .map(|i| common::tick_term(&sim, i, "position_error").map_or(f64::INFINITY, |e| e.norm()))
+        .fold(0.0, f64::max);
     let summary = sim.finish().expect("finishes");
     r.infeasible = summary.safety.as_ref().map_or(0, |s| s.infeasible_events);
     if r.filtered_ticks > 0 {

@@ -10,8 +10,8 @@ pub mod cbf_filter;
 pub mod deadlock_perturbation;
 pub mod half_space_qp;
 pub mod input_polytope;
-pub mod speed_heading_path_acceleration;
 pub mod slung_load_polytope;
+pub mod speed_heading_path_acceleration;
 pub mod thrust_load_bank_acceleration;
 pub mod tilt_thrust_polytope;
 pub mod wind_axis_acceleration;
@@ -24,11 +24,11 @@ pub use cbf_filter::{BarrierKind, CbfFilter, CbfFilterParams, InfeasibleFallback
 pub use deadlock_perturbation::RightHandRule;
 pub use half_space_qp::{HalfSpaces, MAX_VARS, QpSolution, QpStatus};
 pub use input_polytope::{InputPolytope, MAX_BOUND_ROWS};
+pub use slung_load_polytope::{slung_load_braking_acceleration, slung_load_polytope};
 pub use speed_heading_path_acceleration::{
     path_frame_components, speed_heading_path_inradius, speed_heading_path_max_acceleration,
     speed_heading_path_polytope,
 };
-pub use slung_load_polytope::{slung_load_braking_acceleration, slung_load_polytope};
 pub use thrust_load_bank_acceleration::thrust_load_bank_polytope;
 pub use tilt_thrust_polytope::{tilt_thrust_braking_acceleration, tilt_thrust_polytope};
 pub use wind_axis_acceleration::{

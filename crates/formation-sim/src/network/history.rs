@@ -58,6 +58,9 @@ pub(crate) enum Read {
     Initial(Message<f64>),
 }
 
+/// One block's rows as `push_all` hands them to a task: the block's index, its senders' heads,
+/// and its times and messages (time-major).
+type BlockRows<'a> = (usize, ((&'a mut [SenderHead], &'a mut [f64]), &'a mut [Message<f64>]));
 impl BroadcastHistory {
     /// Empty histories of `capacity` slots (a power of two) for the agents whose initial
     /// messages are `initial` (agent `j` = `initial[j]`, renamed sender `j`), broadcasting
@@ -106,7 +109,7 @@ impl BroadcastHistory {
     pub(crate) fn push_all(&mut self, t: f64, messages: &[Message<f64>], parallel: bool) {
         let (block, capacity) = (self.block, self.capacity);
         let rows = block * capacity;
-        let push = |(b, ((heads, times), slots)): (usize, ((&mut [SenderHead], &mut [f64]), &mut [Message<f64>]))| {
+        let push = |(b, ((heads, times), slots)): BlockRows<'_>| {
             for (c, head) in heads.iter_mut().enumerate() {
                 let mut column = ColumnMut { times: &mut times[c..], messages: &mut slots[c..], block, head, capacity };
                 column.head.fresh = messages.get(b * block + c).is_some_and(|m| column.push(t, m));

@@ -212,15 +212,6 @@ impl SafetyConfig {
                     ),
                 ));
             }
-            _ => {
-                return Err(ConfigError::new(
-                    "filter",
-                    format!(
-                        "the CBF filter acts on inertial accelerations: it supports `[plant.double_integrator]`, `[plant.fixed_wing_point_mass]`, `[plant.fixed_wing_load_factor]`, `[plant.quadrotor]` (P4's controllers), `[plant.kinematic_fixed_wing]` (P1's controllers) and `[plant.quadrotor_slung_load]` (P2's controller), not `{}` (docs/safety.md, \"Which plants\")",
-                        s.plant.name()
-                    ),
-                ));
-            }
         };
         let safety_distance = match self.safety_distance.or(s.controller.safety_distance()) {
             Some(d) => d,
