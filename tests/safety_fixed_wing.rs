@@ -68,16 +68,18 @@ fn without_the_filter_the_crossing_aircraft_collide() {
     assert!(closest < D, "the case should defeat P0's potential alone: closest {closest} m");
 }
 
+/// P1's kinematic fixed-wing was refused until the filter learnt its lag inversion
+/// (docs/safety.md, "P1's kinematic fixed-wing"): its paper scenario with a filter now builds and steps.
 #[test]
-fn the_kinematic_fixed_wing_is_refused_naming_the_key_and_the_plant() {
+fn the_kinematic_fixed_wing_is_served_by_the_filter() {
     let p1 = std::fs::read_to_string(common::scenario_path("p1_pbsmc_formation")).expect("shipped");
-    match Scenario::from_toml(&format!("{p1}\n[safety]\nfilter = \"cbf\"\nsafety_distance = 5.0\n"), "<p1>") {
-        Err(formation_sim::ScenarioError::Invalid { key, message, .. }) => {
-            assert_eq!(key, "safety.filter", "{message}");
-            assert!(message.contains("kinematic_fixed_wing"), "{message}");
-        }
-        other => panic!("expected a refusal, got {other:?}"),
+    let s = Scenario::from_toml(&format!("{p1}\n[safety]\nfilter = \"cbf\"\nsafety_distance = 5.0\n"), "<p1>")
+        .unwrap_or_else(|e| panic!("P1 with the filter is refused: {e}"));
+    let mut sim = Simulation::new(s, "<p1>", RunOptions::default()).expect("builds");
+    for _ in 0..10 {
+        sim.step().expect("steps");
     }
+    assert!((0..2).all(|i| sim.own_state(i).position.iter().all(|x| x.is_finite())));
 }
 
 #[test]

@@ -121,22 +121,8 @@ pub fn build_controller(s: &Scenario, i: usize) -> Result<Box<dyn AgentControlle
             }
             Ok(Box::new(ctrl))
         }
-        ControllerConfig::CascadePid(c) => {
-            let air = quadrotor_airframe(s, i)?;
-            let ctrl = c
-                .params(i, s.agents.len(), air)
-                .and_then(CascadePid::<f64, DELAY_CAPACITY>::new)
-                .map_err(|e| p4_param_error(s, i, e))?;
-            Ok(Box::new(ctrl))
-        }
-        ControllerConfig::DelaySynchronization(c) => {
-            let air = quadrotor_airframe(s, i)?;
-            let ctrl = c
-                .params(i, s.agents.len(), air)
-                .and_then(DelaySynchronization::<f64, DELAY_CAPACITY>::new)
-                .map_err(|e| p4_param_error(s, i, e))?;
-            Ok(Box::new(ctrl))
-        }
+        ControllerConfig::CascadePid(c) => build_cascade_pid(s, i, c),
+        ControllerConfig::DelaySynchronization(c) => build_delay_synchronization(s, i, c),
         ControllerConfig::Pbsmc(_)
         | ControllerConfig::ConsensusFormation(_)
         | ControllerConfig::ImprovedSmc(_)
@@ -144,6 +130,40 @@ pub fn build_controller(s: &Scenario, i: usize) -> Result<Box<dyn AgentControlle
         ControllerConfig::SlungLoadTransport(c) => c.build(s, i),
         ControllerConfig::TargetFencing(c) => Ok(Box::new(crate::scenario::p3_config::build_target_fencing(s, i, c)?)),
     }
+}
+
+// P4's controllers hold delay rings of `DELAY_CAPACITY` samples (hundreds of kB): built out of
+// line, so that their temporaries occupy the stack only while one is built, not in the frame of
+// every `build_controller` call (a 2 MB test thread overflowed when they were inlined there).
+
+/// Drone `i`'s cascade PID (P4).
+#[inline(never)]
+fn build_cascade_pid(
+    s: &Scenario,
+    i: usize,
+    c: &crate::scenario::quadrotor_control_config::CascadePidConfig,
+) -> Result<Box<dyn AgentController>, ConfigError> {
+    let air = quadrotor_airframe(s, i)?;
+    let ctrl = c
+        .params(i, s.agents.len(), air)
+        .and_then(CascadePid::<f64, DELAY_CAPACITY>::new)
+        .map_err(|e| p4_param_error(s, i, e))?;
+    Ok(Box::new(ctrl))
+}
+
+/// Drone `i`'s delay-synchronisation controller (P4).
+#[inline(never)]
+fn build_delay_synchronization(
+    s: &Scenario,
+    i: usize,
+    c: &crate::scenario::quadrotor_control_config::DelaySynchronizationConfig,
+) -> Result<Box<dyn AgentController>, ConfigError> {
+    let air = quadrotor_airframe(s, i)?;
+    let ctrl = c
+        .params(i, s.agents.len(), air)
+        .and_then(DelaySynchronization::<f64, DELAY_CAPACITY>::new)
+        .map_err(|e| p4_param_error(s, i, e))?;
+    Ok(Box::new(ctrl))
 }
 
 /// What becomes of a built P1 controller: boxed as it is, or wrapped (the safety filter,
@@ -170,6 +190,7 @@ impl KinematicWrap for AsBuilt {
 
 /// Drone `i`'s P1 controller (PBSMC, consensus, ISMC or DMPC, all on the kinematic plant's
 /// lag inversion), handed to `wrap`.
+#[inline(never)]
 pub(crate) fn build_kinematic_controller<W: KinematicWrap>(
     s: &Scenario,
     i: usize,

@@ -39,7 +39,10 @@ pub fn build_agent_controller(s: &Scenario, i: usize) -> Result<Box<dyn AgentCon
     Ok(Box::new(wrapped))
 }
 
-/// P4's or P2's controller of drone `i` with the filter in its tick (`FilteredTick`).
+/// P4's or P2's controller of drone `i` with the filter in its tick (`FilteredTick`). Out of line:
+/// P4's controllers hold delay rings of hundreds of kB, whose temporaries would otherwise sit in
+/// the frame of every `build_agent_controller` call (a 2 MB test thread overflowed).
+#[inline(never)]
 fn build_filtered_quadrotor(
     s: &Scenario,
     i: usize,
