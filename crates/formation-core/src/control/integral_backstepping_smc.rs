@@ -85,6 +85,12 @@ pub struct IbsmcChannel<T: Real> {
     filter: T,
     side: Option<ErrorSide>,
     xi_0: T,
+    /// `xi dt` of the last step (taken back by `hold`)
+    integral_step: T,
+    /// time the envelope's clock was held [s] (`hold`, `wait_for_the_error`)
+    held_time: T,
+    /// the envelope's clock waits for the error (`wait_for_the_error`)
+    waiting: bool,
     beta_prev: Option<T>,
     beta_dot: T,
 }
@@ -110,6 +116,9 @@ impl<T: Real> IbsmcChannel<T> {
             filter,
             side: None,
             xi_0: T::zero(),
+            integral_step: T::zero(),
+            held_time: T::zero(),
+            waiting: false,
             beta_prev: None,
             beta_dot: T::zero(),
         })
@@ -125,7 +134,14 @@ impl<T: Real> IbsmcChannel<T> {
         let side = *self.side.get_or_insert(ErrorSide::of(e));
         let (xi, e_term, xi_dot, rho, rho_dot, upper, lower, breached) = match &self.envelope {
             Some(env) => {
-                let v = env.at(input.time, e, e_dot);
+                let mut clock = input.time - self.held_time;
+                if self.waiting {
+                    let latest =
+                        env.latest_time_containing(clock, e, side == ErrorSide::Positive, cst(WAITING_FRACTION));
+                    self.held_time += clock - latest;
+                    clock = latest;
+                }
+                let v = env.at(clock, e, e_dot);
                 let d = env.delta();
                 let t = transform_error(e, e_dot, v.rho, v.rho_dot, d, side);
                 let (up, lo) = match side {
@@ -146,7 +162,8 @@ impl<T: Real> IbsmcChannel<T> {
             ),
         };
         if self.integral {
-            self.xi_0 += xi * dt;
+            self.integral_step = xi * dt;
+            self.xi_0 += self.integral_step;
         }
         let rho_term = if self.envelope.is_some() { rho_dot / rho * e } else { T::zero() };
         let beta = r_dot - rho_term + (k0 * self.xi_0 + k1 * xi) / e_term;
@@ -170,7 +187,37 @@ impl<T: Real> IbsmcChannel<T> {
         }
         ChannelOutput { u, error: e, upper, lower, xi, sliding: s, breached }
     }
+
+    /// The integral `xi_0` of the transformed error.
+    pub fn integral(&self) -> T {
+        self.xi_0
+    }
+
+    /// From now on the envelope's clock waits for the error: at each step it goes back (at most
+    /// to 0) as far as needed to hold the error within `WAITING_FRACTION` of the envelope's edge,
+    /// so a drone a safety filter displaced meets a wider envelope instead of its edge
+    /// (docs/safety.md, "P2's slung load"). Not in P2; off until called.
+    pub fn wait_for_the_error(&mut self) {
+        self.waiting = true;
+    }
+
+    /// A safety filter held the last step's command back from the reference (docs/safety.md,
+    /// "P2's slung load"): that step of `dt` is not counted on the envelope's clock, so `rho`
+    /// does not shrink while the filter keeps the error up, and the integral gives back the step
+    /// it took (conditional integration). P2 has no such hold: its envelope assumes the law's
+    /// command is applied, and when the error reaches the edge the transformed error's gain
+    /// `E` grows as `1 / margin` (about 10^4 here).
+    pub fn hold(&mut self, dt: T) {
+        if dt.is_finite() && dt > T::zero() {
+            self.held_time += dt;
+        }
+        self.xi_0 -= self.integral_step;
+        self.integral_step = T::zero();
+    }
 }
+
+/// The share of the envelope's edge a waiting channel keeps its error within (`wait_for_the_error`).
+pub const WAITING_FRACTION: f64 = 0.9;
 
 /// The default time constant of the `beta'` filter [s].
 pub fn default_filter<T: Real>() -> T {
@@ -248,6 +295,45 @@ mod tests {
             IbsmcChannel::new(gains, Some(envelope()), BoundaryLayer::Tanh { width: 0.05 }, true, 0.02).expect("valid");
         let (late, inside) = run(&mut c, true);
         assert!(inside && late < 0.02, "{late}");
+    }
+
+    #[test]
+    fn a_held_channel_keeps_its_envelope_and_gives_its_integral_back() {
+        let gains = IbsmcGains { k: [0.2, 0.1, 0.1, 1.0, 2.0] };
+        let new = || {
+            IbsmcChannel::new(gains, Some(envelope()), BoundaryLayer::Tanh { width: 0.05 }, true, 0.02).expect("valid")
+        };
+        let (mut held, mut free) = (new(), new());
+        let dt = 0.01;
+        // the error stays at 0.2 (a filter keeps the drone where it is) for 3 s
+        let input = |k: usize| ChannelInput {
+            time: k as f64 * dt,
+            reference: (0.2, 0.0),
+            output: (0.0, 0.0),
+            drift: 0.0,
+            gain: 1.0,
+            disturbance: 0.0,
+            aux: 0.0,
+            aux_gain: 0.0,
+        };
+        let first = held.step(&input(0), dt);
+        held.hold(dt);
+        free.step(&input(0), dt);
+        let (mut h, mut f) = (first, first);
+        for k in 1..300 {
+            h = held.step(&input(k), dt);
+            held.hold(dt);
+            f = free.step(&input(k), dt);
+        }
+        // the held clock stays at 0: the same envelope as at the start; the free one has shrunk
+        assert!((h.upper - first.upper).abs() < 1e-12, "{} against {}", h.upper, first.upper);
+        assert!(f.upper < first.upper - 0.02, "{} against {}", f.upper, first.upper);
+        // every step's integral was given back; the free channel integrated 3 s of its error
+        assert_eq!(held.integral(), 0.0);
+        assert!(free.integral() > 1.0, "{}", free.integral());
+        // a hold with a bad period leaves the clock alone
+        held.hold(f64::NAN);
+        assert_eq!(held.step(&input(300), dt).upper, h.upper);
     }
 
     #[test]

@@ -121,6 +121,27 @@ impl<T: Real> Envelope<T> {
         (p.rho_0 - p.rho_inf) * (-p.alpha * t).exp() + p.rho_inf
     }
 
+    /// The latest time `t' <= t` at which the envelope holds `e` within `fraction` of its edge
+    /// (`|e| <= fraction w rho(t', e)`, `w` = 1 on the wide side `wide_side`, `delta` on the other):
+    /// `t` itself when it already does; `t' = ln(span f / (r - rho_inf)) / alpha` with
+    /// `r = |e| / (fraction w)` otherwise, and 0 when even `rho(0, e)` is too narrow. Closed form.
+    pub fn latest_time_containing(&self, t: T, e: T, wide_side: bool, fraction: T) -> T {
+        let p = &self.params;
+        let on_wide = (e >= T::zero()) == wide_side;
+        let w = if on_wide { T::one() } else { p.delta } * fraction;
+        let needed = e.abs() / w;
+        if !(needed.is_finite() && t.is_finite()) || needed <= self.at(t, e, T::zero()).rho {
+            return t;
+        }
+        let excess = needed - p.rho_inf;
+        let reach = (p.rho_0 - p.rho_inf) * self.factor(e).0;
+        if p.alpha <= T::zero() || excess >= reach {
+            return T::zero().min(t);
+        }
+        let latest = (reach / excess).ln() / p.alpha;
+        if latest.is_finite() { latest.max(T::zero()).min(t) } else { t }
+    }
+
     /// The asymmetry `delta`.
     pub fn delta(&self) -> T {
         self.params.delta
@@ -151,6 +172,24 @@ pub fn table2_xy<T: Real>() -> EnvelopeParams<T> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_latest_time_containing_an_error_puts_it_on_the_fraction_of_the_edge() {
+        let env = Envelope::new(table2_xy::<f64>(), EnvelopeKind::Adaptive).expect("valid");
+        let d = env.delta();
+        // inside at t = 10 s: t itself
+        assert_eq!(env.latest_time_containing(10.0, 0.1, true, 0.9), 10.0);
+        for (e, wide) in [(0.29, true), (-0.23, true), (0.23, false), (-0.29, false)] {
+            let t = env.latest_time_containing(10.0, e, wide, 0.9);
+            assert!(t > 0.0 && t < 10.0, "{e}: {t}");
+            let w = if (e >= 0.0) == wide { 1.0 } else { d };
+            let edge = 0.9 * w * env.at(t, e, 0.0).rho;
+            assert!((e.abs() - edge).abs() < 1e-9, "{e}: |e| {} against {edge}", e.abs());
+        }
+        // wider than the envelope ever is: the start
+        assert_eq!(env.latest_time_containing(10.0, 5.0, true, 0.9), 0.0);
+        assert_eq!(env.latest_time_containing(10.0, f64::NAN, true, 0.9), 10.0);
+    }
 
     #[test]
     fn the_adaptive_envelope_widens_with_the_error_and_stays_between_its_limits() {
