@@ -120,6 +120,8 @@ pub struct SlungLoadTransport<T: Real> {
     last: [T; 4],
     reference_prev: Option<(T, Vec3<T>)>,
     reference_rate: Vec3<T>,
+    /// `tan(max_tilt) / sqrt 2`: the tilt pyramid's horizontal reach per unit of specific thrust
+    pyramid_slope: T,
 }
 
 /// `cos(theta) cos(phi)` of `attitude` (roll, pitch, yaw), floored at 0.2: the thrust's share
@@ -127,6 +129,10 @@ pub struct SlungLoadTransport<T: Real> {
 pub fn tilt_cosine<T: Real>(attitude: &Vec3<T>) -> T {
     clamp(attitude.y.cos() * attitude.x.cos(), cst(0.2), T::one())
 }
+
+/// The smallest cut of the position loop's acceleration toward its reference [m/s^2] by which
+/// a safety filter holds a channel back (`IbsmcChannel::hold`).
+pub const HOLD_TOLERANCE: f64 = 1e-3;
 
 /// `x` through `limit tanh(x / limit)`: the saturation the plant applies (P2 Table 1).
 pub fn tanh_saturation<T: Real>(x: T, limit: T) -> T {
@@ -182,7 +188,22 @@ impl<T: Real> SlungLoadTransport<T> {
             last: [hover, T::zero(), T::zero(), T::zero()],
             reference_prev: None,
             reference_rate: Vec3::zeros(),
+            pyramid_slope: p.max_tilt.tan() / cst::<T>(2.0).sqrt(),
         })
+    }
+
+    /// The position loop's acceleration `a` within the controller's own limits, as the filter is
+    /// handed it: the specific thrust `a_z + g` into `[0.2 g, c limit_u1 / m]` (the polytope of
+    /// `slung_load_polytope`, `c` = `tilt_cosine`), then each horizontal axis into the tilt pyramid
+    /// `|a_x|, |a_y| <= (a_z + g) tan(max_tilt) / sqrt 2` at that thrust. Without it the filter's
+    /// nearest point to a command beyond the tilt raises the thrust to its cap (the pyramid's faces
+    /// lean outwards) and the cables went slack (docs/safety.md, "P2's slung load").
+    fn within_limits(&self, a: Vec3<T>, tilt_cosine: T) -> Vec3<T> {
+        let p = &self.params;
+        let floor = p.gravity * cst(crate::safety::tilt_thrust_polytope::MIN_UPWARD_FRACTION);
+        let up = clamp(a.z + p.gravity, floor, tilt_cosine * p.input_limits[0] / p.mass);
+        let side = up * self.pyramid_slope;
+        Vec3::new(clamp(a.x, -side, side), clamp(a.y, -side, side), up - p.gravity)
     }
 
     /// Euler-angle rates from body rates (ZYX).
@@ -372,9 +393,19 @@ impl<T: Real> FilteredTick<T> for SlungLoadTransport<T> {
             .step(&input(1, (set.position.z, set.velocity.z), (pos.z, vel.z), -g, g_z, d_t.z, h_a.x), dt);
         // the safety filter's hook: the channels ask `a = (u_x/m, u_y/m, g_z U1 - g)` of the
         // thrust, the drone realises `a + d_t` (docs/safety.md, "P2's slung load")
-        let asked = Vec3::new(cx.u / m, cy.u / m, g_z * cz.u - g);
+        let asked = self.within_limits(Vec3::new(cx.u / m, cy.u / m, g_z * cz.u - g), c_tilt);
         let (u_x, u_y, u_z) = match filter.filter_disturbed(obs, asked, d_t) {
-            Some(a) if a.iter().all(|v| v.is_finite()) => (a.x * m, a.y * m, (a.z + g) / g_z),
+            Some(a) if a.iter().all(|v| v.is_finite()) => {
+                // the channels whose progress the filter held back: their envelope clocks and integrals wait
+                let cut = [(a.x - asked.x, cx.error), (a.y - asked.y, cy.error), (a.z - asked.z, cz.error)];
+                for (channel, (change, error)) in self.position.iter_mut().zip(cut) {
+                    channel.wait_for_the_error();
+                    if change * error.signum() < -cst::<T>(HOLD_TOLERANCE) {
+                        channel.hold(dt);
+                    }
+                }
+                (a.x * m, a.y * m, (a.z + g) / g_z)
+            }
             Some(_) => {
                 flags.non_finite_input = true;
                 (cx.u, cy.u, cz.u)
@@ -525,6 +556,36 @@ mod tests {
         assert!((out.horizontal_force[0] - 1.8 * (1.0 - d.x)).abs() < 1e-9, "{out:?}");
         assert!((out.horizontal_force[1] - 1.8 * (-0.5 - d.y)).abs() < 1e-9);
         assert!((out.inputs[0] - 1.8 * (0.2 - d.z + 9.81)).abs() < 1e-9, "{:?}", out.inputs);
+    }
+
+    #[test]
+    fn channels_the_filter_holds_back_keep_their_envelopes() {
+        // the load held at (0, 0, 2); the drone off its slot (1.5, 0, 4.598) on every axis, kept there 2 s
+        let mut p = params::<f64>();
+        p.load.velocity = [0.0; 3];
+        let own = OwnState::new(Vec3::new(1.2, 0.2, 4.4), Vec3::zeros());
+        let (mut held, mut free) = (SlungLoadTransport::new(p).unwrap(), SlungLoadTransport::new(p).unwrap());
+        let first = held.tick_filtered(&Observation::alone(0.0, own), 0.01, &mut Realise(Vec3::zeros()));
+        let (mut h, mut f) = (first, first);
+        for k in 1..200 {
+            let obs = Observation::alone(k as f64 * 0.01, own);
+            // the filter gives no acceleration at all: every channel's progress is cut
+            h = held.tick_filtered(&obs, 0.01, &mut Realise(Vec3::zeros()));
+            f = free.tick(&obs, 0.01);
+        }
+        for k in 0..3 {
+            assert!((h.position_upper[k] - first.position_upper[k]).abs() < 1e-9, "{k}: {h:?}");
+            assert!(f.position_upper[k] < first.position_upper[k] - 0.01, "{k}: {f:?}");
+        }
+        // a filter that lets the command through holds nothing: the same envelopes as the plain tick
+        let (mut through, mut plain) = (SlungLoadTransport::new(p).unwrap(), SlungLoadTransport::new(p).unwrap());
+        let (mut a, mut b) = (first, first);
+        for k in 0..200 {
+            let obs = Observation::alone(k as f64 * 0.01, own);
+            a = through.tick_filtered(&obs, 0.01, &mut Unfiltered);
+            b = plain.tick(&obs, 0.01);
+        }
+        assert_eq!(a.position_upper, b.position_upper);
     }
 
     #[test]

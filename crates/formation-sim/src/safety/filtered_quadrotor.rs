@@ -29,20 +29,6 @@ enum AccelerationBound {
 }
 
 impl AccelerationBound {
-    /// `a` saturated the way P2's controller saturates itself before the filter sees it: the
-    /// specific thrust `a_z + g` into the polytope's floor and cap, then each horizontal axis into
-    /// the tilt pyramid at that thrust. Without it the QP's nearest point to a command beyond the
-    /// tilt raises the thrust to the cap (the pyramid's faces lean outwards) and the cables go slack.
-    fn saturate(&self, obs: &Observation<'_, f64>, a: Vec3<f64>) -> Vec3<f64> {
-        let Self::SlungLoad { limits: b, mass } = self else { return a };
-        let up = (a.z + b.gravity).clamp(
-            b.gravity * formation_core::safety::tilt_thrust_polytope::MIN_UPWARD_FRACTION,
-            tilt_cosine(&obs.own.attitude) * b.thrust_limit / mass,
-        );
-        let side = up * b.max_tilt.tan() / 2f64.sqrt();
-        Vec3::new(a.x.clamp(-side, side), a.y.clamp(-side, side), up - b.gravity)
-    }
-
     /// The polytope of commanded accelerations at this observation.
     fn at(&self, obs: &Observation<'_, f64>) -> InputPolytope<f64> {
         match self {
@@ -125,8 +111,8 @@ impl AccelerationFilter<f64> for CbfHook<'_> {
         disturbance: Vec3<f64>,
     ) -> Option<Vec3<f64>> {
         let bound = self.bound.at(obs).translated(&disturbance);
-        let nominal = self.bound.saturate(obs, commanded) + disturbance;
-        Some(self.solve(obs, nominal, &bound) - disturbance)
+        // P2's controller hands in its command within its own limits (`within_limits`)
+        Some(self.solve(obs, commanded + disturbance, &bound) - disturbance)
     }
 }
 
