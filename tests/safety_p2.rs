@@ -4,7 +4,7 @@
 //! input limits (`U1 <= limit_u1`, the 35 deg tilt) shifted by `d_hat`. In the shipped slot swap
 //! (`scenarios/safety_p2_slung_load_swap.toml`) this measures what holds: P2's controller alone
 //! brings the swapping pair closer than D; behind the filter every command stays within P2's
-//! input limits at every tick, and the separation reached is asserted as measured
+//! input limits at every tick, both barriers keep D and the swap stalls, asserted as measured
 //! (docs/safety.md, "P2's slung load").
 
 mod common;
@@ -132,16 +132,32 @@ fn p2s_controller_alone_brings_the_crossing_pair_closer_than_d() {
 }
 
 #[test]
-fn behind_the_filter_every_command_is_within_p2s_limits_but_the_run_diverges() {
+fn behind_the_filter_every_command_is_within_p2s_limits() {
     for label in ["cbf_exponential", "cbf_braking"] {
         let r = run(label);
         assert!(r.filtered > 0, "{label}: the filter ran");
         assert!(r.u1_max_ratio <= 1.0 + 1e-9, "{label}: U1 / limit reached {}", r.u1_max_ratio);
         assert!(r.u1_min >= 0.0, "{label}: U1 fell to {}", r.u1_min);
         assert!(r.worst_polytope_excess <= 1e-9, "{label}: left the shifted polytope by {}", r.worst_polytope_excess);
-        // measured, not hoped for (docs/safety.md, "P2's slung load"): behind the filter the
-        // attitude leaves the plant's 60 deg envelope within 10 s, and the pair still comes closer than D
-        assert!(r.diverged.is_some(), "{label}: the filtered run no longer diverges: update docs/safety.md");
-        assert!(r.closest < D, "{label}: the filter now keeps D ({} m): update docs/safety.md", r.closest);
+    }
+}
+
+/// With the position channels' envelopes waiting for the error and held while the filter cuts
+/// their progress (`IbsmcChannel::wait_for_the_error`, `hold`), both barriers keep D and the runs
+/// complete; the swap stalls (docs/safety.md, "P2's slung load").
+#[test]
+fn behind_the_filter_the_pair_keeps_d_and_the_swap_stalls() {
+    for label in ["cbf_exponential", "cbf_braking"] {
+        let r = run(label);
+        assert!(r.diverged.is_none(), "{label}: {:?}", r.diverged);
+        assert!(r.closest >= D, "{label}: closest {} m", r.closest);
+        assert_eq!(r.infeasible, 0, "{label}");
+        assert_eq!(r.tilt_clamped, 0, "{label}: references on the tilt clamp");
+        // measured, not hoped for: the two drones wait for each other and do not reach their slots
+        assert!(
+            r.final_slot_error > 0.5,
+            "{label}: the swap now completes ({} m): update docs/safety.md",
+            r.final_slot_error
+        );
     }
 }
