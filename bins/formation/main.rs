@@ -150,6 +150,12 @@ fn run_cli(cli: Cli) -> Result<ExitCode> {
                 let page = out.join("compare.html");
                 formation_sim::report::write_slung_load_compare_report(&scenario, &rows, &logs, &page)?;
                 println!("  {}", page.display());
+                let safety = || rows.iter().filter_map(|r| r.safety.as_ref().map(|s| (r.label.as_str(), s)));
+                write_safety_table(
+                    &out,
+                    formation_sim::safety::safety_compare::safety_text(safety()),
+                    formation_sim::safety::safety_compare::safety_markdown(safety()),
+                )?;
                 return Ok(ExitCode::SUCCESS);
             }
             let logs = out.join("compare");
@@ -171,15 +177,21 @@ fn run_cli(cli: Cli) -> Result<ExitCode> {
             let page = out.join("compare.html");
             formation_sim::report::write_compare_report(&table, &logs, scenario.simulation.seed, &page)?;
             println!("  {}", page.display());
-            if let (Some(text), Some(md)) = (table.safety_text(), table.safety_markdown()) {
-                print!("\nsafety\n{text}");
-                let path = out.join("compare_safety.md");
-                std::fs::write(&path, md).with_context(|| format!("{}: cannot write", path.display()))?;
-                println!("  {}", path.display());
-            }
+            write_safety_table(&out, table.safety_text(), table.safety_markdown())?;
             Ok(ExitCode::SUCCESS)
         }
     }
+}
+
+/// Prints the safety table and writes it to `<out>/compare_safety.md`, when the runs have one.
+fn write_safety_table(out: &Path, text: Option<String>, markdown: Option<String>) -> Result<()> {
+    if let (Some(text), Some(md)) = (text, markdown) {
+        print!("\nsafety\n{text}");
+        let path = out.join("compare_safety.md");
+        std::fs::write(&path, md).with_context(|| format!("{}: cannot write", path.display()))?;
+        println!("  {}", path.display());
+    }
+    Ok(())
 }
 
 /// `start:stop:step` [s] as the list of delays it spans (stop included).

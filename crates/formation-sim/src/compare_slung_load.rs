@@ -24,6 +24,8 @@ pub struct SlungLoadRow {
     pub min_tension: f64,
     /// why the run stopped early, if it did
     pub diverged: Option<String>,
+    /// separation and safety-filter figures (scenarios with a `[safety]` section)
+    pub safety: Option<crate::safety::SafetyRow>,
 }
 
 /// True for a scenario whose comparison this module tabulates.
@@ -53,6 +55,7 @@ pub fn compare_slung_load_recorded(
             envelope_violations: p + a,
             min_tension: t.slack().0,
             diverged: t.diverged.clone(),
+            safety: t.safety,
             label,
         });
     }

@@ -52,6 +52,8 @@ pub struct SlungLoadTrace {
     pub min_load_distance: Vec<f64>,
     /// the run stopped early: why
     pub diverged: Option<String>,
+    /// separation and safety-filter figures (scenarios with a `[safety]` section)
+    pub safety: Option<crate::safety::SafetyRow>,
 }
 
 fn term(tick: &TickRecord, name: &str) -> Vec3<f64> {
@@ -190,6 +192,7 @@ pub fn record_slung_load_with(scenario: Scenario, options: RunOptions) -> Result
             tr.position[i].push(pos[i]);
         }
     }
+    tr.safety = crate::safety::SafetyRow::of(&sim);
     // closes the log, if there is one
     sim.finish()?;
     Ok(tr)

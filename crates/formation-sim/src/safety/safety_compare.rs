@@ -60,50 +60,62 @@ const HEADER: [&str; 8] = [
     "filter p99 [us]",
 ];
 
+/// The safety table's rows: label and figures of each run that has them.
+fn safety_cells<'a>(rows: impl Iterator<Item = (&'a str, &'a SafetyRow)>) -> Vec<[String; 8]> {
+    let us = |x: f64| if x.is_nan() { "-".to_string() } else { format!("{x:.2}") };
+    rows.map(|(label, s)| {
+        [
+            label.to_string(),
+            s.violating_pairs.to_string(),
+            format!("{:.2}", s.min_distance),
+            format!("{:.1}", s.safety_distance),
+            format!("{:.3}", s.mean_deviation),
+            s.infeasible_events.to_string(),
+            us(s.filter_time_median_us),
+            us(s.filter_time_p99_us),
+        ]
+    })
+    .collect()
+}
+
+/// The safety table of `rows` as Markdown (`None` when no row has safety figures).
+pub fn safety_markdown<'a>(rows: impl Iterator<Item = (&'a str, &'a SafetyRow)>) -> Option<String> {
+    let cells = safety_cells(rows);
+    if cells.is_empty() {
+        return None;
+    }
+    let mut out = format!("| {} |\n|{}\n", HEADER.join(" | "), "---|".repeat(HEADER.len()));
+    for c in cells {
+        out.push_str(&format!("| {} |\n", c.join(" | ")));
+    }
+    out.push_str(
+        "\npairs closer than D: pairs whose distance fell below the safety distance D at some control instant \
+         (the separation violations); filter times are wall-clock per call on this machine\n",
+    );
+    Some(out)
+}
+
+/// The safety table of `rows` for the terminal (`None` when no row has safety figures).
+pub fn safety_text<'a>(rows: impl Iterator<Item = (&'a str, &'a SafetyRow)>) -> Option<String> {
+    let cells = safety_cells(rows);
+    if cells.is_empty() {
+        return None;
+    }
+    Some(crate::compare::text_table(&HEADER, &cells))
+}
+
 impl Comparison {
-    fn safety_cells(&self) -> Vec<[String; 8]> {
-        let us = |x: f64| if x.is_nan() { "-".to_string() } else { format!("{x:.2}") };
-        self.rows
-            .iter()
-            .filter_map(|r| {
-                let s = r.safety?;
-                Some([
-                    r.label.clone(),
-                    s.violating_pairs.to_string(),
-                    format!("{:.2}", s.min_distance),
-                    format!("{:.1}", s.safety_distance),
-                    format!("{:.3}", s.mean_deviation),
-                    s.infeasible_events.to_string(),
-                    us(s.filter_time_median_us),
-                    us(s.filter_time_p99_us),
-                ])
-            })
-            .collect()
+    fn safety_rows(&self) -> impl Iterator<Item = (&str, &SafetyRow)> {
+        self.rows.iter().filter_map(|r| r.safety.as_ref().map(|s| (r.label.as_str(), s)))
     }
 
     /// The safety table as Markdown (`None` when no row has safety figures).
     pub fn safety_markdown(&self) -> Option<String> {
-        let cells = self.safety_cells();
-        if cells.is_empty() {
-            return None;
-        }
-        let mut out = format!("| {} |\n|{}\n", HEADER.join(" | "), "---|".repeat(HEADER.len()));
-        for c in cells {
-            out.push_str(&format!("| {} |\n", c.join(" | ")));
-        }
-        out.push_str(
-            "\npairs closer than D: pairs whose distance fell below the safety distance D at some control instant \
-             (the separation violations); filter times are wall-clock per call on this machine\n",
-        );
-        Some(out)
+        safety_markdown(self.safety_rows())
     }
 
     /// The safety table for the terminal (`None` when no row has safety figures).
     pub fn safety_text(&self) -> Option<String> {
-        let cells = self.safety_cells();
-        if cells.is_empty() {
-            return None;
-        }
-        Some(crate::compare::text_table(&HEADER, &cells))
+        safety_text(self.safety_rows())
     }
 }
