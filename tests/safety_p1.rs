@@ -57,7 +57,10 @@ fn limit_excess(l: &KinematicLimits<f64>, v: f64, chi: f64, gamma: f64, u: Vec3<
 }
 
 fn run(label: &str) -> Run {
-    let s = scenario(label);
+    run_scenario(label, scenario(label))
+}
+
+fn run_scenario(label: &str, s: Scenario) -> Run {
     let PlantConfig::KinematicFixedWing(limits) = s.plant.clone() else { panic!("the case runs on P1's plant") };
     let n = s.agents.len();
     let masses: Vec<f64> = s.agents.iter().map(|a| a.mass).collect();
@@ -147,5 +150,27 @@ fn behind_the_filter_the_acceleration_stays_in_the_box_and_the_commands_within_t
         // the held command's lags: the realised acceleration falls short of the filtered one
         assert!(r.lag_mean > 0.0, "{label}: no lag measured");
         assert!(r.final_error < 1.0, "{label}: the swap is not completed ({} m off)", r.final_error);
+    }
+}
+
+/// P1's three baselines (consensus, ISMC, DMPC: `p1_pbsmc_formation.toml`'s variants) in the same
+/// crossing behind the same filter: each goes through its own `FilteredTick` path.
+#[test]
+fn p1s_baselines_behind_the_filter_stay_in_the_box_within_table_1() {
+    let formation = common::load("p1_pbsmc_formation");
+    for label in ["cc", "ismc", "dmpc"] {
+        let controller = formation.variant(label).expect("shipped variant").controller;
+        let r = run_scenario(label, scenario("cbf_exponential").with_controller(controller));
+        assert!(r.filtered_ticks > 0, "{label}: the filter ran");
+        assert!(
+            r.worst_box_excess <= 1e-9,
+            "{label}: the filtered acceleration left the box by {}",
+            r.worst_box_excess
+        );
+        assert!(r.worst_inversion_cut <= 1e-9, "{label}: the inversion cut {} m/s^2", r.worst_inversion_cut);
+        assert!(r.worst_limit_excess <= 1e-9, "{label}: a command left Table 1 by {}", r.worst_limit_excess);
+        // measured (docs/safety.md, "P1's kinematic fixed-wing")
+        assert!(r.closest >= D, "{label}: closest approach {} m < D = {D} m", r.closest);
+        assert_eq!(r.infeasible, 0, "{label}");
     }
 }
