@@ -5,14 +5,13 @@
 //! `r_i = p_i - delta_i`, then the same lag inversion and Table 1 limits as PBSMC.
 //! P1 gives no CC gains: ours are in docs/papers.md (P1).
 
-use crate::controller::Controller;
 use crate::error::{ParamError, positive};
 use crate::math::{Vec3, is_finite3};
 use crate::model::{KinematicLimits, velocity_of};
 use crate::observation::Observation;
 use crate::observer::{FORMATION_OFFSET_SLOTS, LeaderEstimatorParams};
 use crate::real::Real;
-use crate::safety::{AccelerationFilter, FilteredTick, Unfiltered};
+use crate::safety::{AccelerationFilter, FilteredTick};
 
 use super::kinematic_formation::{KinematicFormationBase, KinematicFormationCommand};
 
@@ -50,15 +49,7 @@ impl<T: Real> ConsensusFormation<T> {
     }
 }
 
-impl<T: Real> Controller<T> for ConsensusFormation<T> {
-    type Output = KinematicFormationCommand<T>;
-
-    fn tick(&mut self, obs: &Observation<'_, T>, dt: T) -> Self::Output {
-        self.tick_filtered(obs, dt, &mut Unfiltered)
-    }
-
-    super::kinematic_formation::kinematic_output_methods!();
-}
+super::kinematic_formation::kinematic_controller!(ConsensusFormation);
 
 /// The safety filter's hook: the law's acceleration goes through `filter` before the lag
 /// inversion (docs/safety.md, "P1's kinematic fixed-wing").
@@ -102,6 +93,7 @@ impl<T: Real> FilteredTick<T> for ConsensusFormation<T> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::controller::Controller;
     use crate::message::{Message, Received};
     use crate::observation::LeaderReading;
     use crate::state::OwnState;

@@ -4,14 +4,13 @@
 //! and Table 1 limits as PBSMC. P1 cites it "from literature" without a law or gains:
 //! this form and its gains are ours (docs/papers.md (P1)).
 
-use crate::controller::Controller;
 use crate::error::{ParamError, positive};
 use crate::math::Vec3;
 use crate::model::KinematicLimits;
 use crate::observation::Observation;
 use crate::observer::LeaderEstimatorParams;
 use crate::real::Real;
-use crate::safety::{AccelerationFilter, FilteredTick, Unfiltered};
+use crate::safety::{AccelerationFilter, FilteredTick};
 use crate::saturation::BoundaryLayer;
 
 use super::kinematic_formation::{KinematicFormationBase, KinematicFormationCommand};
@@ -54,15 +53,7 @@ impl<T: Real> ImprovedSmc<T> {
     }
 }
 
-impl<T: Real> Controller<T> for ImprovedSmc<T> {
-    type Output = KinematicFormationCommand<T>;
-
-    fn tick(&mut self, obs: &Observation<'_, T>, dt: T) -> Self::Output {
-        self.tick_filtered(obs, dt, &mut Unfiltered)
-    }
-
-    super::kinematic_formation::kinematic_output_methods!();
-}
+super::kinematic_formation::kinematic_controller!(ImprovedSmc);
 
 /// The safety filter's hook: the law's acceleration goes through `filter` before the lag
 /// inversion (docs/safety.md, "P1's kinematic fixed-wing").
@@ -90,6 +81,7 @@ impl<T: Real> FilteredTick<T> for ImprovedSmc<T> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::controller::Controller;
     use crate::observation::LeaderReading;
     use crate::state::OwnState;
 

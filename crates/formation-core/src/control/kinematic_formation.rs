@@ -200,29 +200,38 @@ impl<T: Real> KinematicFormationBase<T> {
     }
 }
 
-/// The `Controller` methods every P1 kinematic controller shares: its output is a
-/// [`KinematicFormationCommand`] and its broadcast the leader estimate of its base.
-macro_rules! kinematic_output_methods {
-    () => {
-        fn actuation(output: &Self::Output) -> $crate::actuation::Actuation<T> {
-            output.actuation
-        }
+/// `Controller` for a P1 kinematic controller `$name<T>`: its tick is its `FilteredTick` law
+/// without a filter ([`Unfiltered`](crate::safety::Unfiltered)), its output a
+/// [`KinematicFormationCommand`] and its broadcast the leader estimate of its `base`.
+macro_rules! kinematic_controller {
+    ($name:ident) => {
+        impl<T: $crate::real::Real> $crate::controller::Controller<T> for $name<T> {
+            type Output = $crate::control::KinematicFormationCommand<T>;
 
-        fn flags(output: &Self::Output) -> $crate::flags::TickFlags {
-            output.flags
-        }
+            fn tick(&mut self, obs: &$crate::observation::Observation<'_, T>, dt: T) -> Self::Output {
+                $crate::safety::FilteredTick::tick_filtered(self, obs, dt, &mut $crate::safety::Unfiltered)
+            }
 
-        fn effort(output: &Self::Output) -> T {
-            output.effort()
-        }
+            fn actuation(output: &Self::Output) -> $crate::actuation::Actuation<T> {
+                output.actuation
+            }
 
-        fn terms(output: &Self::Output, sink: &mut $crate::controller::TermSink<'_, T>) {
-            output.each_term(sink);
-        }
+            fn flags(output: &Self::Output) -> $crate::flags::TickFlags {
+                output.flags
+            }
 
-        fn shared(&self, _own: &$crate::state::OwnState<T>) -> [T; $crate::message::SHARED_LEN] {
-            self.base.shared()
+            fn effort(output: &Self::Output) -> T {
+                output.effort()
+            }
+
+            fn terms(output: &Self::Output, sink: &mut $crate::controller::TermSink<'_, T>) {
+                output.each_term(sink);
+            }
+
+            fn shared(&self, _own: &$crate::state::OwnState<T>) -> [T; $crate::message::SHARED_LEN] {
+                self.base.shared()
+            }
         }
     };
 }
-pub(crate) use kinematic_output_methods;
+pub(crate) use kinematic_controller;

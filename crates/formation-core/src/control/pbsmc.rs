@@ -10,14 +10,13 @@
 //! implicitly: `a (1 + K_d,v) = ...`. The 3 commands then follow by inverting the lags
 //! (the left pseudo-inverse of `g_2`, P1's `g^perp` reading), clamped to Table 1.
 
-use crate::controller::Controller;
 use crate::error::{ParamError, positive};
 use crate::math::{Vec3, cst};
 use crate::model::KinematicLimits;
 use crate::observation::Observation;
 use crate::observer::{LeaderEstimatorParams, LeaderState};
 use crate::real::Real;
-use crate::safety::{AccelerationFilter, FilteredTick, Unfiltered};
+use crate::safety::{AccelerationFilter, FilteredTick};
 use crate::saturation::BoundaryLayer;
 
 use super::kinematic_formation::{KinematicFormationBase, KinematicFormationCommand};
@@ -98,15 +97,7 @@ fn diag3<T: Real>(d: &[T], v: &Vec3<T>) -> Vec3<T> {
     Vec3::new(d[0] * v.x, d[1] * v.y, d[2] * v.z)
 }
 
-impl<T: Real> Controller<T> for Pbsmc<T> {
-    type Output = KinematicFormationCommand<T>;
-
-    fn tick(&mut self, obs: &Observation<'_, T>, dt: T) -> Self::Output {
-        self.tick_filtered(obs, dt, &mut Unfiltered)
-    }
-
-    super::kinematic_formation::kinematic_output_methods!();
-}
+super::kinematic_formation::kinematic_controller!(Pbsmc);
 
 /// The safety filter's hook: the law's acceleration goes through `filter` before the lag
 /// inversion (docs/safety.md, "P1's kinematic fixed-wing").
@@ -149,6 +140,7 @@ impl<T: Real> FilteredTick<T> for Pbsmc<T> {
 mod tests {
     use super::*;
     use crate::actuation::Actuation;
+    use crate::controller::Controller;
     use crate::model::velocity_of;
     use crate::observation::LeaderReading;
     use crate::state::OwnState;
