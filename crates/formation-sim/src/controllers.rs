@@ -14,7 +14,7 @@ use formation_core::saturation::AntiWindup;
 use formation_core::{Actuation, Controller, Observation, OwnState, ParamError, SHARED_LEN, TickFlags, Vec3};
 
 use crate::ConfigError;
-use crate::scenario::quadrotor_control_config::{Airframe, key_of};
+use crate::scenario::quadrotor_control_config::{Airframe, CascadePidConfig, DelaySynchronizationConfig, key_of};
 use crate::scenario::{ControllerConfig, OnboardModelChoice, PlantConfig, Scenario};
 
 /// What one tick produced, in the simulator's reusable buffers.
@@ -121,8 +121,8 @@ pub fn build_controller(s: &Scenario, i: usize) -> Result<Box<dyn AgentControlle
             }
             Ok(Box::new(ctrl))
         }
-        ControllerConfig::CascadePid(c) => build_cascade_pid(s, i, c),
-        ControllerConfig::DelaySynchronization(c) => build_delay_synchronization(s, i, c),
+        ControllerConfig::CascadePid(c) => build_p4_controller(s, i, c, as_built),
+        ControllerConfig::DelaySynchronization(c) => build_p4_controller(s, i, c, as_built),
         ControllerConfig::Pbsmc(_)
         | ControllerConfig::ConsensusFormation(_)
         | ControllerConfig::ImprovedSmc(_)
@@ -132,38 +132,52 @@ pub fn build_controller(s: &Scenario, i: usize) -> Result<Box<dyn AgentControlle
     }
 }
 
-// P4's controllers hold delay rings of `DELAY_CAPACITY` samples (hundreds of kB): built out of
-// line, so that their temporaries occupy the stack only while one is built, not in the frame of
-// every `build_controller` call (a 2 MB test thread overflowed when they were inlined there).
-
-/// Drone `i`'s cascade PID (P4).
-#[inline(never)]
-fn build_cascade_pid(
-    s: &Scenario,
-    i: usize,
-    c: &crate::scenario::quadrotor_control_config::CascadePidConfig,
-) -> Result<Box<dyn AgentController>, ConfigError> {
-    let air = quadrotor_airframe(s, i)?;
-    let ctrl = c
-        .params(i, s.agents.len(), air)
-        .and_then(CascadePid::<f64, DELAY_CAPACITY>::new)
-        .map_err(|e| p4_param_error(s, i, e))?;
-    Ok(Box::new(ctrl))
+/// A P4 controller's scenario section (`[controller.cascade_pid]`, `[controller.delay_synchronization]`):
+/// drone `i`'s core controller from it.
+pub(crate) trait P4Config {
+    /// The core controller it configures.
+    type Controller: FilteredTick<f64> + Send + 'static;
+    /// Drone `i` of `n`'s controller on airframe `air`.
+    fn controller(&self, i: usize, n: usize, air: Airframe) -> Result<Self::Controller, ParamError>;
 }
 
-/// Drone `i`'s delay-synchronisation controller (P4).
+impl P4Config for CascadePidConfig {
+    type Controller = CascadePid<f64, DELAY_CAPACITY>;
+
+    fn controller(&self, i: usize, n: usize, air: Airframe) -> Result<Self::Controller, ParamError> {
+        self.params(i, n, air).and_then(CascadePid::new)
+    }
+}
+
+impl P4Config for DelaySynchronizationConfig {
+    type Controller = DelaySynchronization<f64, DELAY_CAPACITY>;
+
+    fn controller(&self, i: usize, n: usize, air: Airframe) -> Result<Self::Controller, ParamError> {
+        self.params(i, n, air).and_then(DelaySynchronization::new)
+    }
+}
+
+/// Drone `i`'s P4 controller (cascade PID or delay synchronisation) from section `c`, handed to
+/// `wrap` with its airframe (boxed as it is, or behind the safety filter: `safety::FilteredQuadrotor`).
+// P4's controllers hold delay rings of `DELAY_CAPACITY` samples (hundreds of kB, built by value):
+// built out of line, so that their temporaries occupy the stack only while one is built, not in
+// the frame of every `build_controller` / `build_agent_controller` call (a 2 MB test thread
+// overflowed when these paths were inlined there).
 #[inline(never)]
-fn build_delay_synchronization(
+pub(crate) fn build_p4_controller<P: P4Config>(
     s: &Scenario,
     i: usize,
-    c: &crate::scenario::quadrotor_control_config::DelaySynchronizationConfig,
+    c: &P,
+    wrap: impl FnOnce(P::Controller, Airframe) -> Result<Box<dyn AgentController>, ConfigError>,
 ) -> Result<Box<dyn AgentController>, ConfigError> {
     let air = quadrotor_airframe(s, i)?;
-    let ctrl = c
-        .params(i, s.agents.len(), air)
-        .and_then(DelaySynchronization::<f64, DELAY_CAPACITY>::new)
-        .map_err(|e| p4_param_error(s, i, e))?;
-    Ok(Box::new(ctrl))
+    let ctrl = c.controller(i, s.agents.len(), air).map_err(|e| p4_param_error(s, i, e))?;
+    wrap(ctrl, air)
+}
+
+/// A built controller, boxed as it is.
+fn as_built<C: AgentController + 'static>(controller: C, _: Airframe) -> Result<Box<dyn AgentController>, ConfigError> {
+    Ok(Box::new(controller))
 }
 
 /// What becomes of a built P1 controller: boxed as it is, or wrapped (the safety filter,

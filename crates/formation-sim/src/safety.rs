@@ -3,6 +3,7 @@
 //! as a reference.
 
 pub mod clarabel_projection;
+pub mod filter_in_tick;
 pub mod filtered_controller;
 pub mod filtered_kinematic;
 pub mod filtered_quadrotor;
@@ -21,6 +22,9 @@ pub use safety_summary::SafetySummary;
 use crate::ConfigError;
 use crate::controllers::{AgentController, build_controller};
 use crate::scenario::Scenario;
+use crate::scenario::quadrotor_control_config::Airframe;
+use formation_core::ParamError;
+use formation_core::safety::FilteredTick;
 
 /// Drone `i`'s controller, behind the safety filter when the scenario asks for one.
 pub fn build_agent_controller(s: &Scenario, i: usize) -> Result<Box<dyn AgentController>, ConfigError> {
@@ -34,50 +38,51 @@ pub fn build_agent_controller(s: &Scenario, i: usize) -> Result<Box<dyn AgentCon
         let wrap = filtered_kinematic::WithKinematicFilter { agent: i, mass: s.agents[i].mass, settings };
         return crate::controllers::build_kinematic_controller(s, i, wrap);
     }
-    let wrapped = FilteredController::new(inner, i, s.agents[i].mass, settings)
-        .map_err(|e| ConfigError::new(format!("safety.{}", e.parameter()), e.to_string()))?;
+    let wrapped = FilteredController::new(inner, i, s.agents[i].mass, settings).map_err(safety_param_error)?;
     Ok(Box::new(wrapped))
 }
 
-/// P4's or P2's controller of drone `i` with the filter in its tick (`FilteredTick`). Out of line:
-/// P4's controllers hold delay rings of hundreds of kB, whose temporaries would otherwise sit in
-/// the frame of every `build_agent_controller` call (a 2 MB test thread overflowed).
-#[inline(never)]
+/// P4's or P2's controller of drone `i` with the filter in its tick (`FilteredTick`); P4's are
+/// built out of line by `build_p4_controller` (their delay rings are hundreds of kB).
 fn build_filtered_quadrotor(
     s: &Scenario,
     i: usize,
     settings: safety_config::ResolvedSafety,
 ) -> Result<Box<dyn AgentController>, ConfigError> {
-    use crate::controllers::{DELAY_CAPACITY, p4_param_error, quadrotor_airframe};
+    use crate::controllers::build_p4_controller;
     use crate::scenario::ControllerConfig;
-    use formation_core::control::{CascadePid, DelaySynchronization};
     let mass = s.agents[i].mass;
-    let wrap_error =
-        |e: formation_core::ParamError| ConfigError::new(format!("safety.{}", e.parameter()), e.to_string());
     match &s.controller {
-        ControllerConfig::CascadePid(c) => {
-            let air = quadrotor_airframe(s, i)?;
-            let ctrl = c
-                .params(i, s.agents.len(), air)
-                .and_then(CascadePid::<f64, DELAY_CAPACITY>::new)
-                .map_err(|e| p4_param_error(s, i, e))?;
-            Ok(Box::new(FilteredQuadrotor::new(ctrl, i, mass, air.gravity, settings).map_err(wrap_error)?))
-        }
+        ControllerConfig::CascadePid(c) => build_p4_controller(s, i, c, with_quadrotor_filter(i, mass, settings)),
         ControllerConfig::DelaySynchronization(c) => {
-            let air = quadrotor_airframe(s, i)?;
-            let ctrl = c
-                .params(i, s.agents.len(), air)
-                .and_then(DelaySynchronization::<f64, DELAY_CAPACITY>::new)
-                .map_err(|e| p4_param_error(s, i, e))?;
-            Ok(Box::new(FilteredQuadrotor::new(ctrl, i, mass, air.gravity, settings).map_err(wrap_error)?))
+            build_p4_controller(s, i, c, with_quadrotor_filter(i, mass, settings))
         }
         ControllerConfig::SlungLoadTransport(c) => {
             // `resolve` sets `slung_load` for this controller; the gravity only serves the lag margin,
             // which is refused on this plant
             let gravity = settings.slung_load.map_or(0.0, |b| b.gravity);
-            Ok(Box::new(FilteredQuadrotor::new(c.controller(s, i)?, i, mass, gravity, settings).map_err(wrap_error)?))
+            Ok(Box::new(
+                FilteredQuadrotor::new(c.controller(s, i)?, i, mass, gravity, settings).map_err(safety_param_error)?,
+            ))
         }
         // `SafetyConfig::resolve` sets `quadrotor` or `slung_load` only for these three
         other => Err(ConfigError::new("safety.filter", format!("no quadrotor filter for `{}`", other.name()))),
     }
+}
+
+/// Wraps a P4 controller of drone `agent` (`mass` [kg]) in the filter, for `build_p4_controller`.
+fn with_quadrotor_filter<C: FilteredTick<f64> + Send + 'static>(
+    agent: usize,
+    mass: f64,
+    settings: safety_config::ResolvedSafety,
+) -> impl FnOnce(C, Airframe) -> Result<Box<dyn AgentController>, ConfigError> {
+    move |ctrl, air| {
+        let filtered = FilteredQuadrotor::new(ctrl, agent, mass, air.gravity, settings).map_err(safety_param_error)?;
+        Ok(Box::new(filtered))
+    }
+}
+
+/// A filter parameter's error at its `[safety]` key.
+pub(crate) fn safety_param_error(e: ParamError) -> ConfigError {
+    ConfigError::new(format!("safety.{}", e.parameter()), e.to_string())
 }

@@ -8,14 +8,14 @@ use std::time::Instant;
 
 use formation_core::control::tilt_cosine;
 use formation_core::safety::{
-    AccelerationFilter, CbfFilter, FilteredTick, InputPolytope, OwnMotionMargin, RightHandRule, SafetyCommand,
-    SafetyStatus, attitude_lag_margin, slung_load_polytope,
+    AccelerationFilter, CbfFilter, InputPolytope, OwnMotionMargin, RightHandRule, SafetyCommand, SafetyStatus,
+    attitude_lag_margin, slung_load_polytope,
 };
-use formation_core::{Actuation, Controller, Observation, OwnState, SHARED_LEN, Vec3};
+use formation_core::{Observation, TickFlags, Vec3};
 
-use super::filtered_controller::{SafetyStats, clarabel_in, record_tick};
+use super::filter_in_tick::{FilterInTick, TickFilter};
+use super::filtered_controller::clarabel_in;
 use super::safety_config::{FILTER_CAPACITY, ResolvedSafety, SlungLoadBound, SolverKind};
-use crate::controllers::{AgentController, TickRecord, fill_record};
 
 /// What bounds a drone's commanded acceleration.
 // one per drone, built once and never moved in a tick: the size difference does not matter
@@ -74,12 +74,13 @@ struct QuadrotorExtras {
 }
 
 /// One tick's filter call, as the controller's hook sees it.
-struct CbfHook<'a> {
+pub struct CbfHook<'a> {
     filter: &'a mut CbfFilter<f64, FILTER_CAPACITY>,
     bound: &'a AccelerationBound,
     solver: SolverKind,
     extras: QuadrotorExtras,
-    previous: LastApplied,
+    /// the last tick's, updated by `finish`
+    previous: &'a mut LastApplied,
     last: Option<(SafetyCommand<f64>, f64)>,
 }
 
@@ -130,18 +131,43 @@ impl AccelerationFilter<f64> for CbfHook<'_> {
     }
 }
 
-/// A P4 or P2 controller whose desired acceleration is filtered.
-pub struct FilteredQuadrotor<C> {
-    inner: C,
+/// The quadrotor filter: the QP inside the tilt and thrust polytope (P4) or P2's per tick,
+/// with the attitude-lag margin and the right-hand rule where `[safety]` asks for them.
+pub struct QuadrotorFilter {
     filter: CbfFilter<f64, FILTER_CAPACITY>,
     bound: AccelerationBound,
-    agent: usize,
-    mass: f64,
     solver: SolverKind,
     extras: QuadrotorExtras,
     previous: LastApplied,
-    stats: SafetyStats,
 }
+
+impl TickFilter for QuadrotorFilter {
+    type Hook<'a> = CbfHook<'a>;
+
+    fn hook(&mut self) -> CbfHook<'_> {
+        CbfHook {
+            filter: &mut self.filter,
+            bound: &self.bound,
+            solver: self.solver,
+            extras: self.extras,
+            previous: &mut self.previous,
+            last: None,
+        }
+    }
+
+    fn finish(hook: CbfHook<'_>, _flags: &mut TickFlags) -> Option<(SafetyCommand<f64>, f64)> {
+        *hook.previous = match hook.last {
+            Some((cmd, _)) => {
+                LastApplied { acceleration: Some(cmd.acceleration), filtered: cmd.status != SafetyStatus::Nominal }
+            }
+            None => LastApplied::default(),
+        };
+        hook.last
+    }
+}
+
+/// A P4 or P2 controller whose desired acceleration is filtered.
+pub type FilteredQuadrotor<C> = FilterInTick<C, QuadrotorFilter>;
 
 impl<C> FilteredQuadrotor<C> {
     /// Wraps drone `agent`'s controller (`mass` [kg], `gravity` [m/s^2]); `settings.quadrotor` holds
@@ -153,15 +179,12 @@ impl<C> FilteredQuadrotor<C> {
         gravity: f64,
         settings: ResolvedSafety,
     ) -> Result<Self, formation_core::ParamError> {
-        Ok(Self {
-            inner,
+        let filter = QuadrotorFilter {
             filter: CbfFilter::new(settings.params)?,
             bound: match (settings.quadrotor, settings.slung_load) {
                 (_, Some(limits)) => AccelerationBound::SlungLoad { limits, mass },
                 (p, None) => AccelerationBound::Fixed(p.unwrap_or_else(InputPolytope::empty)),
             },
-            agent,
-            mass,
             solver: settings.solver,
             extras: QuadrotorExtras {
                 gravity,
@@ -169,54 +192,7 @@ impl<C> FilteredQuadrotor<C> {
                 deadlock: settings.deadlock,
             },
             previous: LastApplied::default(),
-            stats: SafetyStats::default(),
-        })
-    }
-}
-
-impl<C: FilteredTick<f64> + Send> AgentController for FilteredQuadrotor<C> {
-    fn tick(&mut self, observation: &Observation<'_, f64>, dt: f64, out: &mut TickRecord) {
-        let mut hook = CbfHook {
-            filter: &mut self.filter,
-            bound: &self.bound,
-            solver: self.solver,
-            extras: self.extras,
-            previous: self.previous,
-            last: None,
         };
-        let output = self.inner.tick_filtered(observation, dt, &mut hook);
-        let last = hook.last;
-        self.previous = match last {
-            Some((cmd, _)) => {
-                LastApplied { acceleration: Some(cmd.acceleration), filtered: cmd.status != SafetyStatus::Nominal }
-            }
-            None => LastApplied::default(),
-        };
-        fill_record::<C>(&output, out);
-        // no call when the controller refused a non-finite state (its hover command, flagged)
-        if let Some((cmd, time_us)) = last {
-            self.stats.filter_time_us.push(time_us);
-            // logged as forces `m a`, nominal and filtered (before the attitude loop), like the other
-            // plants; on P2's plant the realised accelerations (the EDO's estimate included)
-            let (nominal, filtered) = (cmd.nominal * self.mass, cmd.acceleration * self.mass);
-            record_tick(&mut self.stats, self.agent, observation, &cmd, nominal, filtered, out);
-        }
-    }
-
-    fn shared(&self, own: &OwnState<f64>) -> [f64; SHARED_LEN] {
-        Controller::shared(&self.inner, own)
-    }
-
-    fn disturbance_estimate(&self) -> Option<Vec3<f64>> {
-        Controller::disturbance_estimate(&self.inner)
-    }
-
-    /// Outside thrust-and-torque commands are not filtered (no desired acceleration).
-    fn bound_external(&mut self, own: &OwnState<f64>, actuation: Actuation<f64>) -> (Actuation<f64>, bool) {
-        Controller::bound_external(&mut self.inner, own, actuation)
-    }
-
-    fn safety(&self) -> Option<&SafetyStats> {
-        Some(&self.stats)
+        Ok(Self::wrap(inner, filter, agent, mass))
     }
 }
