@@ -78,6 +78,8 @@ pub struct Simulation {
     nearest: Vec<(f64, u32)>,
     /// the step whose ticks filled `nearest`
     nearest_step: Option<u64>,
+    /// the step whose `truths` and `samples` the parallel control step made (after each tick)
+    sampled_step: Option<u64>,
 }
 
 /// What drone `i` observes at the current time, owned (see [`Simulation::observation`]).
@@ -167,6 +169,7 @@ impl Simulation {
             payload,
             nearest: vec![swarm_phases::NO_NEAREST; n],
             nearest_step: None,
+            sampled_step: None,
         })
     }
 
@@ -427,7 +430,10 @@ impl Simulation {
         let n = self.controllers.len();
         // large swarms sample every drone in parallel and leave no drone to the loop
         let sequential = if n >= agent_ticks::PARALLEL_MIN_AGENTS {
-            self.sample_agents_parallel(t);
+            // the parallel control step already sampled every drone after its tick
+            if self.sampled_step != Some(self.step) {
+                self.sample_agents_parallel(t);
+            }
             0
         } else {
             self.samples.clear();
@@ -435,17 +441,8 @@ impl Simulation {
         };
         for i in 0..sequential {
             self.truths[i] = self.plant.unknown_force(t, &self.x, i, &self.inputs[i], &self.world);
-            let tick = &self.ticks[i];
-            self.samples.push(AgentSample {
-                position: self.positions[i],
-                velocity: self.velocities[i],
-                effort: tick.effort,
-                saturated: tick.flags.saturated,
-                non_finite_input: tick.flags.non_finite_input,
-                barrier_breached: tick.flags.barrier_breached,
-                disturbance_error: self.estimates[i].map(|d_hat| (self.truths[i] - d_hat).norm()),
-                disturbance: self.truths[i].norm(),
-            });
+            let (position, velocity) = (self.positions[i], self.velocities[i]);
+            self.samples.push(AgentSample::of(position, velocity, &self.ticks[i], self.estimates[i], self.truths[i]));
         }
         let sensed = if self.nearest_step == Some(self.step) { self.closest_sensed_pair() } else { None };
         self.last_closest = match sensed {

@@ -77,6 +77,29 @@ pub struct AgentSample {
     pub disturbance: f64,
 }
 
+impl AgentSample {
+    /// The sample of a drone at `position` with `velocity` whose tick wrote `tick`, under the
+    /// true unknown force `truth` [N] and the controller's estimate of it (if any).
+    pub fn of(
+        position: Vec3<f64>,
+        velocity: Vec3<f64>,
+        tick: &crate::controllers::TickRecord,
+        estimate: Option<Vec3<f64>>,
+        truth: Vec3<f64>,
+    ) -> Self {
+        Self {
+            position,
+            velocity,
+            effort: tick.effort,
+            saturated: tick.flags.saturated,
+            non_finite_input: tick.flags.non_finite_input,
+            barrier_breached: tick.flags.barrier_breached,
+            disturbance_error: estimate.map(|d_hat| (truth - d_hat).norm()),
+            disturbance: truth.norm(),
+        }
+    }
+}
+
 impl RunMetrics {
     /// An accumulator for `n` agents sampled every `dt` seconds.
     pub fn new(n: usize, dt: f64) -> Self {

@@ -38,6 +38,9 @@ pub(crate) struct BroadcastHistory {
     capacity: usize,
     /// senders per block (a power of two, at most [`MAX_BLOCK`])
     block: usize,
+    /// `log2(block)`: the block of sender `j` is `j >> block_shift`, its column
+    /// `j & (block - 1)` (a shift and a mask, not a division by a run-time block size)
+    block_shift: u32,
     /// broadcast times [s], per sender strictly increasing in sequence order; sender `j`'s
     /// slot `k` is at [`BroadcastHistory::index`]`(j, k)`
     times: Vec<f64>,
@@ -88,7 +91,15 @@ impl BroadcastHistory {
                 }
             }
         }
-        Self { capacity, block, times: vec![f64::NEG_INFINITY; messages.len()], messages, heads, rate: 1.0 / period }
+        Self {
+            capacity,
+            block,
+            block_shift: block.trailing_zeros(),
+            times: vec![f64::NEG_INFINITY; messages.len()],
+            messages,
+            heads,
+            rate: 1.0 / period,
+        }
     }
 
     /// Number of senders.
@@ -99,8 +110,8 @@ impl BroadcastHistory {
     /// Where sender `j`'s slot `k` is stored: its block, then the slot's row, then its column.
     #[inline]
     fn index(&self, j: usize, k: usize) -> usize {
-        let (b, c) = (j / self.block, j % self.block);
-        (b * self.capacity + k) * self.block + c
+        let (b, c) = (j >> self.block_shift, j & (self.block - 1));
+        ((b * self.capacity + k) << self.block_shift) + c
     }
 
     /// Every agent `j` broadcasts `messages[j]` at `t` (overwriting its oldest slot); an
@@ -141,7 +152,8 @@ impl BroadcastHistory {
     /// Sender `j`'s history, for reading.
     fn column(&self, j: usize) -> Column<'_> {
         let start = self.index(j, 0);
-        let end = self.index(j, self.capacity - 1) + 1;
+        // = index(j, capacity - 1) + 1, without a second index computation
+        let end = start + ((self.capacity - 1) << self.block_shift) + 1;
         Column {
             times: &self.times[start..end],
             messages: &self.messages[start..end],

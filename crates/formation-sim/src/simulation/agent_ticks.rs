@@ -6,11 +6,14 @@
 use std::cell::RefCell;
 use std::time::{Duration, Instant};
 
-use formation_core::{Observation, Received, SensedNeighbour};
+use formation_core::{Observation, Received, SensedNeighbour, Vec3};
 use rayon::prelude::*;
 
 use super::Simulation;
 use super::swarm_phases::NO_NEAREST;
+use crate::metrics::run_metrics::AgentSample;
+use crate::plant::Plant;
+use crate::plant::swarm::AtInstant;
 use crate::spatial::sense_within;
 
 /// From this many drones sensing goes through the cell grid (the pair table of the
@@ -39,11 +42,19 @@ thread_local! {
 
 impl Simulation {
     /// The body of the sequential loop of `step_with` (no outside commands) for every drone,
-    /// in parallel: disturbance estimate, receive, sense, tick, input.
+    /// in parallel: disturbance estimate, receive, sense, tick, input; then the drone's true
+    /// unknown force and metrics sample (what `sample_agents_parallel` computes, from the
+    /// same values: the state at the start of the step and this tick's record and input), so
+    /// the step needs no pass of its own for them.
     pub(super) fn tick_all_parallel(&mut self, t: f64) {
         let grid = (self.use_index && self.sensing_range.is_finite()).then_some(&self.grid);
         let (network, positions, velocities) = (&self.network, &self.positions, &self.velocities);
         let (own, range, dt, leader) = (&self.own, self.sensing_range, self.dt, self.scenario.leader.as_ref());
+        let (plant, x) = (&self.plant, &self.x);
+        let world = &AtInstant::new(&self.world, t);
+        let n = self.controllers.len();
+        // sized once (every slot is overwritten below)
+        self.samples.resize(n, AgentSample::of(Vec3::zeros(), Vec3::zeros(), &self.ticks[0], None, Vec3::zeros()));
         let elapsed: Duration = self
             .controllers
             .par_iter_mut()
@@ -51,9 +62,11 @@ impl Simulation {
             .zip(self.inputs.par_iter_mut())
             .zip(self.estimates.par_iter_mut())
             .zip(self.nearest.par_iter_mut())
+            .zip(self.truths.par_iter_mut())
+            .zip(self.samples.par_iter_mut())
             .enumerate()
             .with_min_len(AGENTS_PER_TASK)
-            .map(|(i, ((((controller, tick), input), estimate), nearest))| {
+            .map(|(i, ((((((controller, tick), input), estimate), nearest), truth), sample))| {
                 with_scratch(|s| {
                     *estimate = controller.disturbance_estimate();
                     network.receive(t, i, &mut s.received);
@@ -74,6 +87,8 @@ impl Simulation {
                     if let Some(a) = tick.actuation {
                         *input = a;
                     }
+                    *truth = plant.unknown_force(t, x, i, input, world);
+                    *sample = AgentSample::of(positions[i], velocities[i], tick, *estimate, *truth);
                     spent
                 })
             })
@@ -81,6 +96,7 @@ impl Simulation {
         self.controller_time += elapsed;
         self.controller_ticks += self.controllers.len() as u64;
         self.nearest_step = Some(self.step);
+        self.sampled_step = Some(self.step);
     }
 }
 

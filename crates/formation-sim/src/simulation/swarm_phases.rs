@@ -52,17 +52,7 @@ impl Simulation {
         self.samples.par_extend(self.truths.par_iter_mut().enumerate().with_min_len(AGENTS_PER_TASK).map(
             |(i, truth)| {
                 *truth = plant.unknown_force(t, x, i, &inputs[i], world);
-                let tick = &ticks[i];
-                AgentSample {
-                    position: positions[i],
-                    velocity: velocities[i],
-                    effort: tick.effort,
-                    saturated: tick.flags.saturated,
-                    non_finite_input: tick.flags.non_finite_input,
-                    barrier_breached: tick.flags.barrier_breached,
-                    disturbance_error: estimates[i].map(|d_hat| (*truth - d_hat).norm()),
-                    disturbance: truth.norm(),
-                }
+                AgentSample::of(positions[i], velocities[i], &ticks[i], estimates[i], *truth)
             },
         ));
     }

@@ -126,10 +126,13 @@ impl CellGrid {
     #[inline]
     fn coords(&self, p: &Vec3<f64>) -> [usize; 3] {
         // `as` truncates, which is the floor for the positive values it sees (and a single
-        // instruction, where `floor` is a call on x86-64 without SSE4.1)
+        // instruction, where `floor` is a call on x86-64 without SSE4.1); to `u32`, not
+        // `usize`: the saturating `f64 -> u64` cast takes about three times the instructions
+        // on x86-64, and a larger `c` saturates to `u32::MAX`, clamped to the last cell as
+        // before (`rebuild` keeps every axis below `u32::MAX` cells)
         let along = |x: f64, origin: f64, cells: usize| {
             let c = (x - origin) / self.cell;
-            if c <= 0.0 { 0 } else { (c as usize).min(cells - 1) }
+            if c <= 0.0 { 0 } else { (c as u32 as usize).min(cells - 1) }
         };
         let ([ox, oy, oz], [nx, ny, nz]) = (self.origin, self.dims);
         [along(p.x, ox, nx), along(p.y, oy, ny), along(p.z, oz, nz)]
