@@ -121,3 +121,30 @@ fn nearest_above(i: usize, sensed: &[SensedNeighbour<f64>]) -> (f64, u32) {
     }
     best
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::RunOptions;
+    use crate::scenario::grid_swarm::GridSwarm;
+    use crate::simulation::Simulation;
+
+    #[test]
+    fn the_tick_pass_samples_what_the_separate_sample_pass_samples() {
+        let scenario = GridSwarm::of(300).scenario().expect("valid grid swarm");
+        let mut sim = Simulation::new(scenario, "grid swarm", RunOptions::default()).expect("builds");
+        for step in 0..5 {
+            let t = sim.time();
+            sim.broadcast(t);
+            sim.tick_all_parallel(t);
+            let (truths, samples) = (sim.truths.clone(), sim.samples.clone());
+            assert_eq!(samples.len(), 300);
+            sim.sample_agents_parallel(t);
+            assert_eq!(truths, sim.truths, "step {step}");
+            for (a, b) in samples.iter().zip(&sim.samples) {
+                assert_eq!(format!("{a:?}"), format!("{b:?}"), "step {step}");
+            }
+            assert!(truths.iter().any(|d| d.norm() > 0.0), "the swarm feels a disturbance");
+            sim.finish_step(t).expect("steps");
+        }
+    }
+}
