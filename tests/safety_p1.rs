@@ -131,22 +131,23 @@ fn pbsmc_alone_passes_closer_than_d_within_table_1() {
     assert_eq!(r.filtered_ticks, 0);
 }
 
+/// The filter ran; at every tick its acceleration was inside the box, the lag inversion realised
+/// it uncut and the command was within Table 1; the pair kept D and no tick was infeasible
+/// (measured, not hoped for: docs/safety.md, "P1's kinematic fixed-wing").
+fn assert_filtered_within_limits_and_apart(label: &str, r: &Run) {
+    assert!(r.filtered_ticks > 0, "{label}: the filter ran");
+    assert!(r.worst_box_excess <= 1e-9, "{label}: the filtered acceleration left the box by {}", r.worst_box_excess);
+    assert!(r.worst_inversion_cut <= 1e-9, "{label}: the inversion cut {} m/s^2", r.worst_inversion_cut);
+    assert!(r.worst_limit_excess <= 1e-9, "{label}: a command left Table 1 by {}", r.worst_limit_excess);
+    assert!(r.closest >= D, "{label}: closest approach {} m < D = {D} m", r.closest);
+    assert_eq!(r.infeasible, 0, "{label}");
+}
+
 #[test]
 fn behind_the_filter_the_acceleration_stays_in_the_box_and_the_commands_within_table_1() {
     for label in ["cbf_exponential", "cbf_braking"] {
         let r = run(label);
-        assert!(r.filtered_ticks > 0, "{label}: the filter ran");
-        assert!(
-            r.worst_box_excess <= 1e-9,
-            "{label}: the filtered acceleration left the box by {}",
-            r.worst_box_excess
-        );
-        // inside the box the lag inversion realises the filtered acceleration uncut
-        assert!(r.worst_inversion_cut <= 1e-9, "{label}: the inversion cut {} m/s^2", r.worst_inversion_cut);
-        assert!(r.worst_limit_excess <= 1e-9, "{label}: a command left Table 1 by {}", r.worst_limit_excess);
-        // measured, not hoped for (docs/safety.md, "P1's kinematic fixed-wing")
-        assert!(r.closest >= D, "{label}: closest approach {} m < D = {D} m", r.closest);
-        assert_eq!(r.infeasible, 0, "{label}");
+        assert_filtered_within_limits_and_apart(label, &r);
         // the held command's lags: the realised acceleration falls short of the filtered one
         assert!(r.lag_mean > 0.0, "{label}: no lag measured");
         assert!(r.final_error < 1.0, "{label}: the swap is not completed ({} m off)", r.final_error);
@@ -161,16 +162,6 @@ fn p1s_baselines_behind_the_filter_stay_in_the_box_within_table_1() {
     for label in ["cc", "ismc", "dmpc"] {
         let controller = formation.variant(label).expect("shipped variant").controller;
         let r = run_scenario(label, scenario("cbf_exponential").with_controller(controller));
-        assert!(r.filtered_ticks > 0, "{label}: the filter ran");
-        assert!(
-            r.worst_box_excess <= 1e-9,
-            "{label}: the filtered acceleration left the box by {}",
-            r.worst_box_excess
-        );
-        assert!(r.worst_inversion_cut <= 1e-9, "{label}: the inversion cut {} m/s^2", r.worst_inversion_cut);
-        assert!(r.worst_limit_excess <= 1e-9, "{label}: a command left Table 1 by {}", r.worst_limit_excess);
-        // measured (docs/safety.md, "P1's kinematic fixed-wing")
-        assert!(r.closest >= D, "{label}: closest approach {} m < D = {D} m", r.closest);
-        assert_eq!(r.infeasible, 0, "{label}");
+        assert_filtered_within_limits_and_apart(label, &r);
     }
 }
