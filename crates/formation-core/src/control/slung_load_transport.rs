@@ -577,15 +577,37 @@ mod tests {
             assert!((h.position_upper[k] - first.position_upper[k]).abs() < 1e-9, "{k}: {h:?}");
             assert!(f.position_upper[k] < first.position_upper[k] - 0.01, "{k}: {f:?}");
         }
-        // a filter that lets the command through holds nothing: the same envelopes as the plain tick
+        // a filter that lets the command through, near the slot: nothing held or waited for, the
+        // plain tick's envelopes
+        let near = OwnState::new(Vec3::new(1.45, 0.03, 4.57), Vec3::zeros());
         let (mut through, mut plain) = (SlungLoadTransport::new(p).unwrap(), SlungLoadTransport::new(p).unwrap());
-        let (mut a, mut b) = (first, first);
-        for k in 0..200 {
-            let obs = Observation::alone(k as f64 * 0.01, own);
-            a = through.tick_filtered(&obs, 0.01, &mut Unfiltered);
+        let start = through.tick_filtered(&Observation::alone(0.0, near), 0.01, &mut PassThrough);
+        let mut b = plain.tick(&Observation::alone(0.0, near), 0.01);
+        let mut a = start;
+        for k in 1..200 {
+            let obs = Observation::alone(k as f64 * 0.01, near);
+            a = through.tick_filtered(&obs, 0.01, &mut PassThrough);
             b = plain.tick(&obs, 0.01);
         }
         assert_eq!(a.position_upper, b.position_upper);
+        // and its clock ran: the envelope shrank
+        assert!(a.position_upper.x < start.position_upper.x - 0.005, "{a:?}");
+    }
+
+    /// Hands the command back as it is (the filter's hook taken, nothing changed).
+    struct PassThrough;
+    impl AccelerationFilter<f64> for PassThrough {
+        fn filter(&mut self, _obs: &Observation<'_, f64>, desired: Vec3<f64>) -> Vec3<f64> {
+            desired
+        }
+        fn filter_disturbed(
+            &mut self,
+            _o: &Observation<'_, f64>,
+            commanded: Vec3<f64>,
+            _d: Vec3<f64>,
+        ) -> Option<Vec3<f64>> {
+            Some(commanded)
+        }
     }
 
     #[test]
