@@ -138,8 +138,11 @@ impl<T: Real> IbsmcChannel<T> {
                 if self.waiting {
                     let latest =
                         env.latest_time_containing(clock, e, side == ErrorSide::Positive, cst(WAITING_FRACTION));
-                    self.held_time += clock - latest;
-                    clock = latest;
+                    // a non-finite clock or error leaves the held time as it was
+                    if latest.is_finite() && clock.is_finite() {
+                        self.held_time += clock - latest;
+                        clock = latest;
+                    }
                 }
                 let v = env.at(clock, e, e_dot);
                 let d = env.delta();
