@@ -223,8 +223,10 @@ impl Simulation {
         self.fencing.as_ref()
     }
 
-    /// Wall-clock time spent inside the controllers' ticks, and the number of ticks
-    /// (not in the summary, which stays deterministic).
+    /// Wall-clock time spent inside the timed controller ticks, and the number of ticks
+    /// timed (not in the summary, which stays deterministic): every tick in the sequential
+    /// step, one in 16 in the parallel step of a large swarm (`agent_ticks`), so the mean is
+    /// the time over the count either way.
     pub fn controller_wall_time(&self) -> (Duration, u64) {
         (self.controller_time, self.controller_ticks)
     }

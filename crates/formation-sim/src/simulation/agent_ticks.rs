@@ -26,6 +26,11 @@ pub(super) const PARALLEL_MIN_AGENTS: usize = 256;
 /// Drones per rayon task: large enough that scheduling costs little against the ticks.
 const AGENTS_PER_TASK: usize = 64;
 
+/// The parallel step times one tick in this many (drone `i` at step `k` when
+/// `(i + k) % TIMED_ONE_IN == 0`, so every drone is timed in turn): two clock reads per tick
+/// cost about as much as a tenth of P0's tick, and the mean tick time only needs a sample.
+const TIMED_ONE_IN: usize = 16;
+
 /// One thread's reusable buffers.
 #[derive(Default)]
 struct Scratch {
@@ -53,9 +58,10 @@ impl Simulation {
         let (plant, x) = (&self.plant, &self.x);
         let world = &AtInstant::new(&self.world, t);
         let n = self.controllers.len();
+        let phase = (self.step % TIMED_ONE_IN as u64) as usize;
         // sized once (every slot is overwritten below)
         self.samples.resize(n, AgentSample::of(Vec3::zeros(), Vec3::zeros(), &self.ticks[0], None, Vec3::zeros()));
-        let elapsed: Duration = self
+        let (elapsed, timed): (Duration, u64) = self
             .controllers
             .par_iter_mut()
             .zip(self.ticks.par_iter_mut())
@@ -81,9 +87,14 @@ impl Simulation {
                         target: None,
                         leader: leader.filter(|l| l.is_pinned(i)).map(|l| l.at(t)),
                     };
-                    let started = Instant::now();
-                    controller.tick(&observation, dt, tick);
-                    let spent = started.elapsed();
+                    let spent = if (i + phase).is_multiple_of(TIMED_ONE_IN) {
+                        let started = Instant::now();
+                        controller.tick(&observation, dt, tick);
+                        (started.elapsed(), 1)
+                    } else {
+                        controller.tick(&observation, dt, tick);
+                        (Duration::ZERO, 0)
+                    };
                     if let Some(a) = tick.actuation {
                         *input = a;
                     }
@@ -92,9 +103,9 @@ impl Simulation {
                     spent
                 })
             })
-            .sum();
+            .reduce(|| (Duration::ZERO, 0), |a, b| (a.0 + b.0, a.1 + b.1));
         self.controller_time += elapsed;
-        self.controller_ticks += self.controllers.len() as u64;
+        self.controller_ticks += timed;
         self.nearest_step = Some(self.step);
         self.sampled_step = Some(self.step);
     }
