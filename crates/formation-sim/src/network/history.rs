@@ -9,14 +9,47 @@
 //! sender. Each block is written by one task, so the pushes run in parallel without
 //! sharing. Every sender keeps its own sequence numbers: the layout changes where a
 //! broadcast is stored, never which one a read finds.
+//!
+//! A slot is one cache line: the broadcast time with the position and velocity (a read
+//! touches the two slots bracketing `t - T`, the times it compares and the values it
+//! interpolates on the same lines). The controller-specific `shared` values lie apart and
+//! are stored only for blocks in which some drone has broadcast one that is not +0.0 (P0's
+//! controller shares nothing): until then every stored `shared` would be +0.0, and so would
+//! every read of it, interpolated or held, so the block neither writes nor reads them.
 
-use formation_core::{Message, SHARED_LEN};
+use formation_core::{Message, SHARED_LEN, Vec3};
 use rayon::prelude::*;
 
 use super::link::Link;
 
-/// Most senders per block (a power of two): a block's row of one slot is 256 messages, 34 kB.
+/// Most senders per block (a power of two): a block's row of one slot is 256 slots, 16 kB.
 const MAX_BLOCK: usize = 256;
+
+/// One kept broadcast, on one cache line: its time and what every controller reads of it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[repr(C, align(64))]
+struct Slot {
+    /// broadcast time (the message's stamp) [s]
+    time: f64,
+    /// sender's position [m]
+    position: Vec3<f64>,
+    /// sender's velocity [m/s]
+    velocity: Vec3<f64>,
+}
+
+impl Slot {
+    fn of(message: &Message<f64>) -> Self {
+        Self { time: message.stamp, position: message.position, velocity: message.velocity }
+    }
+}
+
+/// The controller-specific part of a broadcast.
+type Shared = [f64; SHARED_LEN];
+
+/// Whether `shared` is all +0.0 (bit for bit: a -0.0 counts as a value).
+fn is_plain_zero(shared: &Shared) -> bool {
+    shared.iter().all(|x| x.to_bits() == 0)
+}
 
 /// What one sender keeps beside its slots.
 #[derive(Debug, Clone)]
@@ -41,11 +74,15 @@ pub(crate) struct BroadcastHistory {
     /// `log2(block)`: the block of sender `j` is `j >> block_shift`, its column
     /// `j & (block - 1)` (a shift and a mask, not a division by a run-time block size)
     block_shift: u32,
-    /// broadcast times [s], per sender strictly increasing in sequence order; sender `j`'s
+    /// the broadcasts, times per sender strictly increasing in sequence order; sender `j`'s
     /// slot `k` is at [`BroadcastHistory::index`]`(j, k)`
-    times: Vec<f64>,
-    /// the broadcasts, same places
-    messages: Vec<Message<f64>>,
+    slots: Vec<Slot>,
+    /// their `shared` values, same places (zero-initialised: pages of a block that never
+    /// shares are never touched)
+    shared: Vec<Shared>,
+    /// per block: whether a `shared` not all +0.0 has been broadcast (or was initial) in it,
+    /// from when on the block stores and reads `shared`
+    shares: Vec<bool>,
     /// one per sender
     heads: Vec<SenderHead>,
     /// `1 / message_period` [1/s]: first guess of where a time lies in a history
@@ -62,8 +99,8 @@ pub(crate) enum Read {
 }
 
 /// One block's rows as `push_all` hands them to a task: the block's index, its senders' heads,
-/// and its times and messages (time-major).
-type BlockRows<'a> = (usize, ((&'a mut [SenderHead], &'a mut [f64]), &'a mut [Message<f64>]));
+/// its slots and shared values (time-major), and whether it shares.
+type BlockRows<'a> = (usize, (((&'a mut [SenderHead], &'a mut [Slot]), &'a mut [Shared]), &'a mut bool));
 impl BroadcastHistory {
     /// Empty histories of `capacity` slots (a power of two) for the agents whose initial
     /// messages are `initial` (agent `j` = `initial[j]`, renamed sender `j`), broadcasting
@@ -81,25 +118,24 @@ impl BroadcastHistory {
             })
             .collect();
         let blocks = initial.len().div_ceil(block);
-        let mut messages = Vec::with_capacity(blocks * block * capacity);
-        for b in 0..blocks {
+        let mut slots = Vec::with_capacity(blocks * block * capacity);
+        let mut shared = vec![[0.0; SHARED_LEN]; blocks * block * capacity];
+        let mut shares = vec![false; blocks];
+        for (b, block_shares) in shares.iter_mut().enumerate() {
+            let of_block = heads.iter().skip(b * block).take(block);
+            *block_shares = of_block.clone().any(|h| !is_plain_zero(&h.initial.shared));
             for _slot in 0..capacity {
                 for c in 0..block {
                     // the padding of the last block is never read
                     let head = heads.get(b * block + c).unwrap_or(&heads[0]);
-                    messages.push(head.initial);
+                    if *block_shares {
+                        shared[slots.len()] = head.initial.shared;
+                    }
+                    slots.push(Slot::of(&head.initial));
                 }
             }
         }
-        Self {
-            capacity,
-            block,
-            block_shift: block.trailing_zeros(),
-            times: vec![f64::NEG_INFINITY; messages.len()],
-            messages,
-            heads,
-            rate: 1.0 / period,
-        }
+        Self { capacity, block, block_shift: block.trailing_zeros(), slots, shared, shares, heads, rate: 1.0 / period }
     }
 
     /// Number of senders.
@@ -120,19 +156,26 @@ impl BroadcastHistory {
     pub(crate) fn push_all(&mut self, t: f64, messages: &[Message<f64>], parallel: bool) {
         let (block, capacity) = (self.block, self.capacity);
         let rows = block * capacity;
-        let push = |(b, ((heads, times), slots)): BlockRows<'_>| {
+        let push = |(b, (((heads, slots), shared), shares)): BlockRows<'_>| {
             for (c, head) in heads.iter_mut().enumerate() {
-                let mut column = ColumnMut { times: &mut times[c..], messages: &mut slots[c..], block, head, capacity };
+                let mut column =
+                    ColumnMut { slots: &mut slots[c..], shared: &mut shared[c..], shares, block, head, capacity };
                 column.head.fresh = messages.get(b * block + c).is_some_and(|m| column.push(t, m));
             }
         };
-        let blocks = self.heads.chunks_mut(block).zip(self.times.chunks_mut(rows)).zip(self.messages.chunks_mut(rows));
+        let blocks = self
+            .heads
+            .chunks_mut(block)
+            .zip(self.slots.chunks_mut(rows))
+            .zip(self.shared.chunks_mut(rows))
+            .zip(self.shares.iter_mut());
         if parallel {
             let blocks = self
                 .heads
                 .par_chunks_mut(block)
-                .zip(self.times.par_chunks_mut(rows))
-                .zip(self.messages.par_chunks_mut(rows));
+                .zip(self.slots.par_chunks_mut(rows))
+                .zip(self.shared.par_chunks_mut(rows))
+                .zip(self.shares.par_iter_mut());
             blocks.enumerate().for_each(push);
         } else {
             blocks.enumerate().for_each(push);
@@ -155,8 +198,8 @@ impl BroadcastHistory {
         // = index(j, capacity - 1) + 1, without a second index computation
         let end = start + ((self.capacity - 1) << self.block_shift) + 1;
         Column {
-            times: &self.times[start..end],
-            messages: &self.messages[start..end],
+            slots: &self.slots[start..end],
+            shared: self.shares[j >> self.block_shift].then(|| &self.shared[start..end]),
             block: self.block,
             head: &self.heads[j],
             capacity: self.capacity as u64,
@@ -173,10 +216,12 @@ impl BroadcastHistory {
     }
 }
 
-/// One sender's slots for writing: slot `k` at `k * block` of `times` and `messages`.
+/// One sender's slots for writing: slot `k` at `k * block` of `slots` and `shared`.
 struct ColumnMut<'a> {
-    times: &'a mut [f64],
-    messages: &'a mut [Message<f64>],
+    slots: &'a mut [Slot],
+    shared: &'a mut [Shared],
+    /// whether the sender's block stores `shared`
+    shares: &'a mut bool,
     block: usize,
     head: &'a mut SenderHead,
     capacity: usize,
@@ -188,22 +233,26 @@ impl ColumnMut<'_> {
     fn push(&mut self, t: f64, message: &Message<f64>) -> bool {
         let mask = self.capacity as u64 - 1;
         let after_last =
-            self.head.next_seq.checked_sub(1).is_none_or(|s| t > self.times[(s & mask) as usize * self.block]);
+            self.head.next_seq.checked_sub(1).is_none_or(|s| t > self.slots[(s & mask) as usize * self.block].time);
         if !t.is_finite() || !after_last {
             return false;
         }
         let k = (self.head.next_seq & mask) as usize * self.block;
-        self.times[k] = t;
-        self.messages[k] = Message { sender: self.head.initial.sender, stamp: t, ..*message };
+        self.slots[k] = Slot { time: t, position: message.position, velocity: message.velocity };
+        *self.shares = *self.shares || !is_plain_zero(&message.shared);
+        if *self.shares {
+            self.shared[k] = message.shared;
+        }
         self.head.next_seq += 1;
         true
     }
 }
 
-/// One sender's slots for reading: slot `k` at `k * block` of `times` and `messages`.
+/// One sender's slots for reading: slot `k` at `k * block` of `slots` and `shared`.
 struct Column<'a> {
-    times: &'a [f64],
-    messages: &'a [Message<f64>],
+    slots: &'a [Slot],
+    /// `None` while the sender's block has shared nothing but +0.0
+    shared: Option<&'a [Shared]>,
     block: usize,
     head: &'a SenderHead,
     capacity: u64,
@@ -223,8 +272,18 @@ impl Column<'_> {
         (seq & (self.capacity - 1)) as usize
     }
 
-    fn message(&self, seq: u64) -> &Message<f64> {
-        &self.messages[self.slot(seq) * self.block]
+    /// The kept broadcast `seq` as it was sent.
+    fn message(&self, seq: u64) -> Message<f64> {
+        let k = self.slot(seq) * self.block;
+        let slot = &self.slots[k];
+        let shared = self.shared.map_or([0.0; SHARED_LEN], |s| s[k]);
+        Message {
+            sender: self.head.initial.sender,
+            stamp: slot.time,
+            position: slot.position,
+            velocity: slot.velocity,
+            shared,
+        }
     }
 
     /// Time of the `m`-th kept broadcast (0 = the oldest), `m < len`, from the oldest's slot
@@ -233,7 +292,7 @@ impl Column<'_> {
     fn time_at(&self, base: usize, m: u64) -> f64 {
         let k = base + m as usize;
         let capacity = self.capacity as usize;
-        self.times[if k >= capacity { k - capacity } else { k } * self.block]
+        self.slots[if k >= capacity { k - capacity } else { k } * self.block].time
     }
 
     /// Number of kept broadcasts with time `<= tau`. The broadcasts come about every
@@ -289,15 +348,15 @@ impl Column<'_> {
         let ma = self.message(a);
         let b = at + 1;
         if b >= self.head.next_seq || !link.is_delivered(b) {
-            return Read::Sample(*ma);
+            return Read::Sample(ma);
         }
         let mb = self.message(b);
         let (ta, tb) = (ma.stamp, mb.stamp);
         let s = ((tau - ta) / (tb - ta)).clamp(0.0, 1.0);
         if !s.is_finite() {
-            return Read::Sample(*ma);
+            return Read::Sample(ma);
         }
-        Read::Sample(interpolate(ma, mb, s))
+        Read::Sample(interpolate(&ma, &mb, s))
     }
 }
 
@@ -349,8 +408,8 @@ mod tests {
             assert!(h.fresh(0));
             l.transmit(k, 0.0);
         }
-        assert_eq!((h.times.len(), h.messages.len()), (64, 64));
-        assert_eq!(h.times.capacity(), 64);
+        assert_eq!((h.slots.len(), h.shared.len()), (64, 64));
+        assert_eq!(h.slots.capacity(), 64);
         assert_eq!(h.read(0, 998.5, &l), Read::Sample(interpolate(&message(998.0), &message(999.0), 0.5)));
         // older than what is kept: the oldest kept broadcast, never a panic
         assert_eq!(h.read(0, 3.0, &l), Read::Sample(message(936.0)));
@@ -368,7 +427,7 @@ mod tests {
             assert!(h.fresh(0));
         }
         let column = h.column(0);
-        let times: Vec<f64> = (column.oldest()..column.head.next_seq).map(|s| h.times[column.slot(s)]).collect();
+        let times: Vec<f64> = (column.oldest()..column.head.next_seq).map(|s| h.slots[column.slot(s)].time).collect();
         let (first, last) = (times[0], times[times.len() - 1]);
         for q in 0..2000 {
             let tau = first - 0.05 + (last - first + 0.1) * q as f64 / 1999.0;
@@ -435,11 +494,17 @@ mod tests {
     #[test]
     fn blocked_time_major_reads_are_the_per_sender_reads_on_random_delays_and_losses() {
         // 600 senders: two full blocks and a partial one; some senders skip instants (no
-        // message), so their sequence numbers drift apart; links lose 30 %
+        // message), so their sequence numbers drift apart; links lose 30 %. The first block
+        // shares nothing but +0.0 until step 150, the second from the start (its initial
+        // messages too), the third never: all three ways a block stores `shared`
         let n = 600;
         let capacity = 64;
-        let initial: Vec<Message<f64>> =
-            (0..n).map(|j| Message { sender: j as u16, ..message(-1.0 - j as f64) }).collect();
+        let plain = |j: usize, step: usize| (j < 256 && step < 150) || j >= 512;
+        let without_shared = |m: Message<f64>| Message { shared: [0.0; SHARED_LEN], ..m };
+        let initial: Vec<Message<f64>> = (0..n)
+            .map(|j| Message { sender: j as u16, ..message(-1.0 - j as f64) })
+            .map(|m| if plain(usize::from(m.sender), 0) { without_shared(m) } else { m })
+            .collect();
         let mut h = BroadcastHistory::new(capacity, 0.01, &initial);
         let mut links: Vec<Link> = (0..n).map(|_| link(capacity)).collect();
         let mut sent: Vec<Vec<Message<f64>>> = vec![Vec::new(); n];
@@ -452,7 +517,7 @@ mod tests {
                 .map(|j| {
                     let mut m = message(t + j as f64);
                     m.sender = 9; // renamed to the sender's index on push
-                    m
+                    if plain(j, step) { without_shared(m) } else { m }
                 })
                 .collect();
             // a sender past the end of `messages` does not broadcast at this instant
@@ -485,5 +550,6 @@ mod tests {
         }
         // both kinds of answer were checked, over many wrap-arounds of the slots
         assert!(samples > reads / 2 && samples < reads, "{samples} samples of {reads} reads");
+        assert_eq!(h.shares, [true, true, false], "the blocks' ways of storing `shared`");
     }
 }
