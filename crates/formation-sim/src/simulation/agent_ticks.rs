@@ -158,4 +158,18 @@ mod tests {
             sim.finish_step(t).expect("steps");
         }
     }
+
+    #[test]
+    fn the_parallel_step_times_every_drone_in_turn_one_tick_in_sixteen() {
+        let scenario = GridSwarm::of(300).scenario().expect("valid grid swarm");
+        let mut sim = Simulation::new(scenario, "grid swarm", RunOptions::default()).expect("builds");
+        let steps = 2 * super::TIMED_ONE_IN;
+        for _ in 0..steps {
+            sim.step().expect("steps");
+        }
+        let (wall, timed) = sim.controller_wall_time();
+        // each of the 300 drones exactly twice in 32 steps, and the time is theirs
+        assert_eq!(timed, (300 * steps / super::TIMED_ONE_IN) as u64);
+        assert!(wall > std::time::Duration::ZERO);
+    }
 }
