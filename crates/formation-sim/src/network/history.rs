@@ -122,8 +122,7 @@ impl BroadcastHistory {
         let mut shared = vec![[0.0; SHARED_LEN]; blocks * block * capacity];
         let mut shares = vec![false; blocks];
         for (b, block_shares) in shares.iter_mut().enumerate() {
-            let of_block = heads.iter().skip(b * block).take(block);
-            *block_shares = of_block.clone().any(|h| !is_plain_zero(&h.initial.shared));
+            *block_shares = heads.iter().skip(b * block).take(block).any(|h| !is_plain_zero(&h.initial.shared));
             for _slot in 0..capacity {
                 for c in 0..block {
                     // the padding of the last block is never read

@@ -27,8 +27,9 @@ pub(super) const PARALLEL_MIN_AGENTS: usize = 256;
 const AGENTS_PER_TASK: usize = 64;
 
 /// The parallel step times one tick in this many (drone `i` at step `k` when
-/// `(i + k) % TIMED_ONE_IN == 0`, so every drone is timed in turn): two clock reads per tick
-/// cost about as much as a tenth of P0's tick, and the mean tick time only needs a sample.
+/// `(i + k) % TIMED_ONE_IN == 0`, so every drone is timed in turn): the two clock reads of a
+/// timed tick were 3.4 % of a 10,000-drone step's wall time (`perf record`, docs/scale.md),
+/// and the mean tick time only needs a sample.
 const TIMED_ONE_IN: usize = 16;
 
 /// One thread's reusable buffers.
@@ -168,7 +169,8 @@ mod tests {
             sim.step().expect("steps");
         }
         let (wall, timed) = sim.controller_wall_time();
-        // each of the 300 drones exactly twice in 32 steps, and the time is theirs
+        // 300 drones x 32 steps / 16: a phase that did not turn with the step would time
+        // drones 0, 16, .., 288 every step (19 x 32 = 608)
         assert_eq!(timed, (300 * steps / super::TIMED_ONE_IN) as u64);
         assert!(wall > std::time::Duration::ZERO);
     }
