@@ -10,7 +10,10 @@ use formation_sim::{RunOptions, Simulation};
 #[test]
 fn an_outside_command_beyond_f_max_is_cut_to_f_max_around_the_trim() {
     let scenario = load("p0_collision_free_formation");
-    let f_max = scenario.controller.command_limit().expect("P0 has F_max");
+    let f_max = formation_sim::kinds::controller_kind(&scenario.controller)
+        .expect("a shipped kind")
+        .command_limit()
+        .expect("P0 has F_max");
     let mut native = Simulation::new(scenario.clone(), "<test>", RunOptions::default()).expect("builds");
     let mut driven = Simulation::new(scenario, "<test>", RunOptions::default()).expect("builds");
     native.step().expect("steps");

@@ -10,7 +10,8 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
 use formation_core::{Controller, Real};
-use formation_sim::controllers::{TickRecord, build_controller};
+use formation_sim::agent::TickRecord;
+use formation_sim::kinds::build_controller;
 use support::{Case, DT, NEIGHBOURS, c};
 
 /// The system allocator, counting the allocations of the current thread (tests run on

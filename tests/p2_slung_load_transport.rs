@@ -9,7 +9,7 @@ mod common;
 use std::sync::OnceLock;
 
 use common::load;
-use formation_sim::metrics::{SlungLoadTrace, record_slung_load};
+use formation_sim::run_traces::{SlungLoadTrace, record_slung_load};
 use formation_sim::{Scenario, ScenarioError};
 
 const NAME: &str = "p2_slung_load_transport";

@@ -6,7 +6,7 @@
 mod common;
 
 use common::load;
-use formation_sim::metrics::{Table4Row, TrackingTrace, delay_sweep, first_unstable, record_tracking};
+use formation_sim::run_traces::{Table4Row, TrackingTrace, delay_sweep, first_unstable, record_tracking};
 use formation_sim::{Scenario, ScenarioError};
 
 fn trace(name: &str) -> TrackingTrace {

@@ -26,7 +26,10 @@ fn the_filtered_command_stays_in_the_real_bound_and_keeps_separation() {
     let s = scenario("cbf_braking");
     let PlantConfig::FixedWingPointMass(plant) = &s.plant else { panic!("the case runs on the fixed-wing point mass") };
     let plant = plant.clone();
-    let f_max = s.controller.command_limit().expect("P0's F_max");
+    let f_max = formation_sim::kinds::controller_kind(&s.controller)
+        .expect("a shipped kind")
+        .command_limit()
+        .expect("P0's F_max");
     let half_width = f_max / 3f64.sqrt();
     let masses: Vec<f64> = s.agents.iter().map(|a| a.mass).collect();
     let mut sim = Simulation::new(s, "<fw>", RunOptions::default()).expect("builds");

@@ -153,8 +153,8 @@ fn run_cli(cli: Cli) -> Result<ExitCode> {
                 let safety = || rows.iter().filter_map(|r| r.safety.as_ref().map(|s| (r.label.as_str(), s)));
                 write_safety_table(
                     &out,
-                    formation_sim::safety::safety_compare::safety_text(safety()),
-                    formation_sim::safety::safety_compare::safety_markdown(safety()),
+                    formation_sim::safety_rows::safety_text(safety()),
+                    formation_sim::safety_rows::safety_markdown(safety()),
                 )?;
                 return Ok(ExitCode::SUCCESS);
             }
@@ -215,13 +215,13 @@ fn sweep(file: &Path, delay: &str, tolerance: f64, out: Option<PathBuf>) -> Resu
     let delays = parse_range(delay)?;
     let scenario = load(file, None, None)?;
     let out = out.unwrap_or_else(|| PathBuf::from("out").join(&scenario.name));
-    let points = formation_sim::metrics::delay_sweep(&scenario, &delays, tolerance)?;
+    let points = formation_sim::run_traces::delay_sweep(&scenario, &delays, tolerance)?;
     println!("{} ({}): loop delay sweep, stable = late |e| < {tolerance} m", scenario.name, scenario.controller.name());
     println!("  delay [s]  stable  late |e| [m]  position MSE [m^2]");
     for p in &points {
         println!("  {:>9.3}  {:>6}  {:>12.4}  {:>18.4}", p.delay, p.stable, p.late_error, p.position_mse);
     }
-    match formation_sim::metrics::first_unstable(&points) {
+    match formation_sim::run_traces::first_unstable(&points) {
         Some(d) => println!("  first delay that does not settle: {d:.3} s"),
         None => println!("  settles at every delay swept"),
     }

@@ -75,7 +75,7 @@ impl CompareConfig {
                 ));
             }
             let variant = v.apply_safety(s.with_controller(v.controller.clone()));
-            crate::scenario::validate::validate(&variant)
+            crate::scenario_check::validate(&variant)
                 .map_err(|e| if e.path.starts_with("controller") { e.within(&format!("variants[{k}]")) } else { e })?;
         }
         Ok(())
@@ -137,7 +137,7 @@ pub struct CompareRow {
     pub tick_wall_time_us: f64,
     /// separation and safety-filter figures (scenarios with a `[safety]` section)
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub safety: Option<crate::safety::SafetyRow>,
+    pub safety: Option<crate::safety_rows::SafetyRow>,
 }
 
 /// The whole comparison.
@@ -211,7 +211,7 @@ fn run_row(
     log: Option<std::path::PathBuf>,
 ) -> Result<CompareRow, SimError> {
     let controller = s.controller.name().to_string();
-    let effort_unit = s.controller.effort_unit();
+    let effort_unit = crate::kinds::controller_kind(&s.controller)?.effort_unit();
     let mut sim = Simulation::new(s, source, RunOptions { log })?;
     let started = Instant::now();
     sim.run(&mut |_, _| {})?;
@@ -235,7 +235,7 @@ fn run_row(
         chattering: f.map_or([nan; 3], |f| f.command_variation_rate()),
         limit_time_fraction: f.map_or(nan, |f| f.limit_time_fraction().iter().map(|(_, x)| *x).fold(0.0, f64::max)),
         tick_wall_time_us: wall.as_secs_f64() * 1e6 / ticks.max(1) as f64,
-        safety: crate::safety::SafetyRow::of(&sim),
+        safety: crate::safety_rows::SafetyRow::of(&sim),
     };
     sim.finish()?;
     Ok(row)

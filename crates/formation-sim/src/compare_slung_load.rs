@@ -8,7 +8,8 @@ use serde::Serialize;
 
 use crate::RunOptions;
 use crate::compare::{CompareError, variants};
-use crate::metrics::{TrackingIndices, record_slung_load_with};
+use crate::metrics::TrackingIndices;
+use crate::run_traces::record_slung_load_with;
 use crate::scenario::{PlantConfig, Scenario};
 
 /// One row.
@@ -25,7 +26,7 @@ pub struct SlungLoadRow {
     /// why the run stopped early, if it did
     pub diverged: Option<String>,
     /// separation and safety-filter figures (scenarios with a `[safety]` section)
-    pub safety: Option<crate::safety::SafetyRow>,
+    pub safety: Option<crate::safety_rows::SafetyRow>,
 }
 
 /// True for a scenario whose comparison this module tabulates.

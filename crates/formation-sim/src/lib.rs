@@ -5,14 +5,15 @@
 //! and MCAP recording. Every drone runs its own `formation-core` controller and sees
 //! only what that drone would: its state, the messages that reached it, its sensors.
 
+pub mod agent;
 pub mod claims;
 pub mod compare;
 pub mod compare_slung_load;
 pub mod config_error;
-pub mod controllers;
 pub mod dmpc;
 pub mod error;
 pub mod integrate;
+pub mod kinds;
 pub mod metrics;
 pub mod network;
 pub mod payload_watch;
@@ -20,8 +21,11 @@ pub mod plant;
 pub mod record;
 pub mod report;
 pub mod rng;
+pub mod run_traces;
 pub mod safety;
+pub mod safety_rows;
 pub mod scenario;
+pub mod scenario_check;
 pub mod simulation;
 pub mod spatial;
 pub mod summary;

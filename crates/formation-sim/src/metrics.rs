@@ -1,23 +1,17 @@
 //! What a run is judged by, computed on the true states every control period.
 
-pub mod delay_sweep;
 pub mod fencing;
 pub mod formation_error;
 pub mod pairwise;
 pub mod run_metrics;
-pub mod slung_load_trace;
 pub mod step_response;
 pub mod sync_error;
-pub mod tracking;
 pub mod tracking_indices;
 
-pub use delay_sweep::{SweepPoint, delay_sweep, first_unstable};
 pub use fencing::{FencingBounds, FencingMetrics, FencingPoint, FencingStep, FencingSummary, LinkEvent, fencing_error};
 pub use formation_error::{FormationMetrics, FormationPoint, FormationSample, FormationSummary};
 pub use pairwise::{ClosestPair, closest_pair};
 pub use run_metrics::{RunMetrics, RunMetricsSummary, SeriesPoint};
-pub use slung_load_trace::{SlungLoadTrace, record_slung_load, record_slung_load_with};
 pub use step_response::{StepResponse, step_response};
 pub use sync_error::{max_velocity_error, sync_error};
-pub use tracking::{Table4Row, TrackingTrace, record_tracking};
 pub use tracking_indices::{TrackingIndices, tracking_indices};

@@ -8,7 +8,7 @@ use formation_core::Vec3;
 use formation_core::formation::load_trajectory::LoadTrajectoryParams;
 use serde::Serialize;
 
-use crate::controllers::TickRecord;
+use crate::agent::TickRecord;
 use crate::plant::slung_load_reading::SlungLoadReading;
 use crate::plant::{AnyPlant, Environment};
 use crate::record::PayloadFrame;

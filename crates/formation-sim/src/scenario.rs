@@ -3,12 +3,13 @@
 
 pub mod agents;
 pub mod controller_config;
+pub mod controller_section;
 pub mod document;
+pub mod fixed_wing_load_factor_config;
 pub mod grid_swarm;
 pub mod leader;
 pub mod load;
 pub mod locate;
-pub mod p3_config;
 pub mod plant_config;
 pub mod quadrotor_config;
 pub mod quadrotor_control_config;
@@ -16,16 +17,17 @@ pub mod sensing;
 pub mod simulation_settings;
 pub mod slung_load_config;
 pub mod slung_load_control_config;
-pub mod validate;
+pub mod target_fencing_config;
 
 pub use agents::AgentConfig;
-pub use controller_config::{CollisionFreeFormationConfig, ControllerConfig, OnboardModelChoice};
+pub use controller_config::{CollisionFreeFormationConfig, ControllerConfig, OnboardModelChoice, RegisteredSection};
 pub use document::Scenario;
+pub use fixed_wing_load_factor_config::FixedWingLoadFactorConfig;
 pub use leader::LeaderConfig;
 pub use load::ScenarioError;
-pub use p3_config::{FixedWingLoadFactorConfig, TargetFencingConfig};
 pub use plant_config::{DoubleIntegratorConfig, FixedWingConfig, PlantConfig};
 pub use quadrotor_config::QuadrotorConfig;
 pub use quadrotor_control_config::{CascadePidConfig, DelaySynchronizationConfig, ReferenceConfig};
 pub use sensing::SensingConfig;
 pub use simulation_settings::SimulationSettings;
+pub use target_fencing_config::TargetFencingConfig;

@@ -6,7 +6,8 @@ use std::time::{Duration, Instant};
 
 use formation_core::{Actuation, Message, Observation, OwnState, Received, SensedNeighbour, Vec3};
 
-use crate::controllers::{AgentController, TickRecord};
+use crate::SimError;
+use crate::agent::{AgentController, TickRecord};
 use crate::integrate::{DormandPrince, Integrator, IntegratorKind, Rk4};
 use crate::metrics::run_metrics::AgentSample;
 use crate::metrics::{ClosestPair, FormationSample, RunMetrics};
@@ -17,7 +18,6 @@ use crate::scenario::Scenario;
 use crate::spatial::{CellGrid, sense_within};
 use crate::summary::Summary;
 use crate::world::Disturbances;
-use crate::{ConfigError, SimError};
 
 mod agent_ticks;
 mod swarm_phases;
@@ -101,9 +101,7 @@ impl Simulation {
         let n = scenario.agents.len();
         let seed = scenario.simulation.seed;
         let plant = AnyPlant::from_scenario(&scenario);
-        let controllers = (0..n)
-            .map(|i| crate::safety::build_agent_controller(&scenario, i))
-            .collect::<Result<Vec<_>, ConfigError>>()?;
+        let controllers = crate::kinds::build_agent_controllers(&scenario)?;
         let x = plant.initial_state();
         let own: Vec<OwnState<f64>> = (0..n).map(|i| plant.own_state(&x, i)).collect();
         let initial: Vec<Message<f64>> = own
@@ -484,14 +482,15 @@ impl Simulation {
     fn record_frame(&mut self, t: f64) -> Result<(), SimError> {
         if self.recorder.is_none() {
             let Some(path) = self.log.as_ref() else { return Ok(()) };
+            let kind = crate::kinds::controller_kind(&self.scenario.controller).ok();
             let meta = RecordMeta {
                 scenario: self.scenario.name.clone(),
                 source: self.source.clone(),
                 seed: self.scenario.simulation.seed,
                 agent_count: self.controllers.len(),
-                safety_distance: self.scenario.controller.safety_distance().unwrap_or(0.0),
+                safety_distance: kind.as_ref().and_then(|k| k.safety_distance()).unwrap_or(0.0),
                 controller: self.scenario.controller.name().to_string(),
-                command_limit: self.scenario.controller.command_limit().unwrap_or(0.0),
+                command_limit: kind.as_ref().and_then(|k| k.command_limit()).unwrap_or(0.0),
                 plant: self.plant.name().to_string(),
                 term_names: self
                     .ticks

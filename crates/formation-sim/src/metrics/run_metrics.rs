@@ -83,7 +83,7 @@ impl AgentSample {
     pub fn of(
         position: Vec3<f64>,
         velocity: Vec3<f64>,
-        tick: &crate::controllers::TickRecord,
+        tick: &crate::agent::TickRecord,
         estimate: Option<Vec3<f64>>,
         truth: Vec3<f64>,
     ) -> Self {

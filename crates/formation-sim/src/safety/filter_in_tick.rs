@@ -7,8 +7,8 @@
 use formation_core::safety::{AccelerationFilter, FilteredTick, SafetyCommand};
 use formation_core::{Actuation, Controller, Observation, OwnState, SHARED_LEN, TickFlags, Vec3};
 
-use super::filtered_controller::{SafetyStats, record_tick};
-use crate::controllers::{AgentController, TickRecord, fill_record};
+use super::filtered_controller::record_tick;
+use crate::agent::{AgentController, SafetyStats, TickRecord, fill_record};
 
 /// A plant's filter as the hook of a `FilteredTick` controller.
 pub trait TickFilter {

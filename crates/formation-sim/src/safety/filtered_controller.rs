@@ -10,43 +10,10 @@ use formation_core::safety::{
     wind_axis_input_polytope, wind_axis_to_acceleration, wind_axis_trim,
 };
 use formation_core::{Actuation, Observation, OwnState, SHARED_LEN, Vec3};
-use serde::Serialize;
 
 use super::clarabel_projection::{ProjectionStatus, project_with_clarabel};
 use super::safety_config::{FILTER_CAPACITY, ResolvedSafety, SolverKind};
-use crate::controllers::{AgentController, TickRecord};
-
-/// One tick at which the filter's constraints could not all hold.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct InfeasibleEvent {
-    /// time [s]
-    pub time: f64,
-    /// the drone
-    pub agent: usize,
-    /// the fallback applied (`slack` or `brake`)
-    pub fallback: &'static str,
-    /// slack of the barriers [m/s^2]
-    pub slack: f64,
-    /// smallest barrier value with margins [m]
-    pub min_barrier: f64,
-}
-
-/// What one drone's filter did over a run.
-#[derive(Clone, Debug, Default)]
-pub struct SafetyStats {
-    /// ticks filtered
-    pub ticks: u64,
-    /// ticks whose command the filter changed
-    pub modified: u64,
-    /// ticks with infeasible constraints
-    pub infeasible: Vec<InfeasibleEvent>,
-    /// sum over ticks of `|F - F_nom|` [N]
-    pub deviation_sum: f64,
-    /// barriers left out for lack of room, over the run
-    pub dropped: u64,
-    /// wall-clock time of each filter call [us] (machine-dependent, never in the summary)
-    pub filter_time_us: Vec<f64>,
-}
+use crate::agent::{AgentController, InfeasibleEvent, SafetyStats, TickRecord};
 
 /// A controller wrapped by the filter.
 pub struct FilteredController {

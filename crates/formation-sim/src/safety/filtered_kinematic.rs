@@ -13,7 +13,7 @@ use super::filter_in_tick::{FilterInTick, TickFilter};
 use super::filtered_controller::clarabel_in;
 use super::safety_config::{FILTER_CAPACITY, ResolvedSafety, SolverKind};
 use crate::ConfigError;
-use crate::controllers::{AgentController, KinematicWrap};
+use crate::agent::AgentController;
 
 /// One tick's filter call, as the controller's hook sees it.
 pub struct KinematicHook<'a> {
@@ -71,27 +71,18 @@ impl TickFilter for KinematicFilter {
 /// A P1 controller whose desired acceleration is filtered.
 pub type FilteredKinematic<C> = FilterInTick<C, KinematicFilter>;
 
-/// Wraps drone `agent`'s P1 controller in the filter; `settings.kinematic` holds the limits
-/// (set by `resolve` on `[plant.kinematic_fixed_wing]`).
-pub(crate) struct WithKinematicFilter {
-    /// the drone
-    pub agent: usize,
-    /// its mass, for logging forces [kg]
-    pub mass: f64,
-    /// the resolved `[safety]`
-    pub settings: ResolvedSafety,
-}
-
-impl KinematicWrap for WithKinematicFilter {
-    fn wrap<C: FilteredTick<f64> + Send + 'static>(
-        self,
-        controller: C,
-    ) -> Result<Box<dyn AgentController>, ConfigError> {
-        let filter = CbfFilter::new(self.settings.params).map_err(super::safety_param_error)?;
-        let Some(limits) = self.settings.kinematic else {
-            return Err(ConfigError::new("safety.filter", "no kinematic limits resolved for the P1 filter"));
-        };
-        let filter = KinematicFilter { filter, limits, solver: self.settings.solver };
-        Ok(Box::new(FilteredKinematic::wrap(controller, filter, self.agent, self.mass)))
-    }
+/// Drone `agent`'s P1 controller (`mass` [kg], for logging forces) behind the filter;
+/// `settings.kinematic` holds the limits (set by `resolve` on `[plant.kinematic_fixed_wing]`).
+pub fn filtered_kinematic<C: FilteredTick<f64> + Send + 'static>(
+    controller: C,
+    agent: usize,
+    mass: f64,
+    settings: ResolvedSafety,
+) -> Result<Box<dyn AgentController>, ConfigError> {
+    let filter = CbfFilter::new(settings.params).map_err(super::safety_param_error)?;
+    let Some(limits) = settings.kinematic else {
+        return Err(ConfigError::new("safety.filter", "no kinematic limits resolved for the P1 filter"));
+    };
+    let filter = KinematicFilter { filter, limits, solver: settings.solver };
+    Ok(Box::new(FilteredKinematic::wrap(controller, filter, agent, mass)))
 }

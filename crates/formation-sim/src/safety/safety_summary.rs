@@ -3,7 +3,7 @@
 
 use serde::Serialize;
 
-use super::filtered_controller::{InfeasibleEvent, SafetyStats};
+use crate::agent::{InfeasibleEvent, SafetyStats};
 
 /// Infeasible events listed in the summary (all are counted).
 pub const EVENTS_LISTED: usize = 100;

@@ -7,9 +7,9 @@ use formation_core::potential::BarrierParams;
 use formation_core::saturation::{AntiWindupParams, BoundaryLayer};
 use serde::{Deserialize, Serialize};
 
-/// The controller, as `[controller.collision_free_formation]` (more kinds come with P1 to P4).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case", deny_unknown_fields)]
+/// The controller, as `[controller.<kind>]`: one of the shipped kinds, or a kind a user
+/// registered (`formation_sim::kinds::register_controller`), kept as its TOML table.
+#[derive(Clone, Debug, PartialEq)]
 pub enum ControllerConfig {
     /// P0: ESO + saturation with anti-windup + barrier potentials + delayed consensus
     CollisionFreeFormation(CollisionFreeFormationConfig),
@@ -28,7 +28,18 @@ pub enum ControllerConfig {
     /// P2: IPPC + integral backstepping SMC + EDO for the slung-load team (and its Table 4 baselines)
     SlungLoadTransport(super::slung_load_control_config::SlungLoadTransportConfig),
     /// P3: cooperative target fencing with collision, obstacle avoidance and connectivity (eq. (22))
-    TargetFencing(super::p3_config::TargetFencingConfig),
+    TargetFencing(super::target_fencing_config::TargetFencingConfig),
+    /// a kind registered from outside the simulator, resolved by the kinds registry
+    Registered(RegisteredSection),
+}
+
+/// A `[controller.<name>]` table whose name is not a shipped kind: the registry parses it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RegisteredSection {
+    /// the table's name under `[controller]`
+    pub name: String,
+    /// the table as written
+    pub table: toml::Table,
 }
 
 fn sign_layer() -> BoundaryLayer<f64> {
@@ -132,7 +143,7 @@ pub struct CollisionFreeFormationConfig {
 
 impl ControllerConfig {
     /// The controller's name in logs and messages.
-    pub fn name(&self) -> &'static str {
+    pub fn name(&self) -> &str {
         match self {
             ControllerConfig::CollisionFreeFormation(_) => "collision_free_formation",
             ControllerConfig::CascadePid(_) => "cascade_pid",
@@ -143,53 +154,12 @@ impl ControllerConfig {
             ControllerConfig::Dmpc(_) => "dmpc",
             ControllerConfig::SlungLoadTransport(_) => "slung_load_transport",
             ControllerConfig::TargetFencing(_) => "target_fencing",
-        }
-    }
-
-    /// The unit of the controller's `Controller::effort`: P0's manoeuvring force, the
-    /// acceleration the others ask for, P2's actuation vector (thrust and torques).
-    pub fn effort_unit(&self) -> &'static str {
-        match self {
-            ControllerConfig::CollisionFreeFormation(_) => "N",
-            ControllerConfig::SlungLoadTransport(_) => "|(U1..U4)| (N, N m)",
-            _ => "m/s^2",
+            ControllerConfig::Registered(r) => &r.name,
         }
     }
 
     /// The key of this controller's table under `[controller]`.
     pub fn key(&self) -> String {
         format!("controller.{}", self.name())
-    }
-
-    /// The safety distance the controller keeps between drones, if it has one [m].
-    pub fn safety_distance(&self) -> Option<f64> {
-        match self {
-            ControllerConfig::CollisionFreeFormation(c) => Some(c.barrier.safety_distance),
-            _ => None,
-        }
-    }
-
-    /// The bound on the controller's effort (`Controller::effort`), if it has one.
-    pub fn command_limit(&self) -> Option<f64> {
-        match self {
-            ControllerConfig::CollisionFreeFormation(c) => Some(c.max_force),
-            _ => None,
-        }
-    }
-
-    /// Whether the controller's guarantees need a strongly connected graph.
-    pub fn needs_strong_connectivity(&self) -> bool {
-        matches!(self, ControllerConfig::CollisionFreeFormation(_))
-    }
-
-    /// Whether the controller follows P1's virtual leader (needs `[leader]` and the kinematic plant).
-    pub fn follows_leader(&self) -> bool {
-        matches!(
-            self,
-            ControllerConfig::Pbsmc(_)
-                | ControllerConfig::ConsensusFormation(_)
-                | ControllerConfig::ImprovedSmc(_)
-                | ControllerConfig::Dmpc(_)
-        )
     }
 }

@@ -1,10 +1,10 @@
-//! Reading a scenario: parse, deserialise, validate; every failure located in the file.
+//! Reading a scenario: parse and deserialise, every failure located in the file (the checks
+//! across sections are `crate::scenario_check`).
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use super::Scenario;
-use super::locate::{location_of, path_at, span_of_path};
-use super::validate::validate;
+use super::locate::{location_of, path_at};
 
 /// A scenario that cannot be used, with where and why.
 #[derive(Debug, thiserror::Error)]
@@ -34,19 +34,6 @@ pub enum ScenarioError {
 }
 
 impl Scenario {
-    /// Reads and validates the scenario at `path`.
-    pub fn from_file(path: impl AsRef<Path>) -> Result<Self, ScenarioError> {
-        let path = path.as_ref();
-        let text =
-            std::fs::read_to_string(path).map_err(|source| ScenarioError::Io { path: path.to_path_buf(), source })?;
-        Self::from_toml(&text, &path.display().to_string())
-    }
-
-    /// Parses and validates scenario `text`; `file` names it in errors.
-    pub fn from_toml(text: &str, file: &str) -> Result<Self, ScenarioError> {
-        Self::parse(text, file)?.validated(text, file)
-    }
-
     /// Parses scenario `text` without the checks across sections (to apply overrides first;
     /// call [`Scenario::validated`] before running it).
     pub fn parse(text: &str, file: &str) -> Result<Self, ScenarioError> {
@@ -61,24 +48,6 @@ impl Scenario {
                 message: e.message().trim().to_string(),
             }
         })
-    }
-
-    /// Validates a scenario built in code (`text` locates errors when given).
-    pub fn validated(self, text: &str, file: &str) -> Result<Self, ScenarioError> {
-        match validate(&self) {
-            Ok(()) => Ok(self),
-            Err(e) => {
-                let offset = span_of_path(text, &e.path).map_or(0, |s| s.start);
-                let at = location_of(text, offset);
-                Err(ScenarioError::Invalid {
-                    file: file.to_string(),
-                    key: e.path,
-                    line: at.line,
-                    column: at.column,
-                    message: e.message,
-                })
-            }
-        }
     }
 
     /// The scenario as TOML text (round-trips through `from_toml`).

@@ -22,7 +22,7 @@ pub enum PlantConfig {
     /// P2: quadrotors carrying a point-mass load on rigid cables (input: thrust and body torques)
     QuadrotorSlungLoad(Box<super::slung_load_config::SlungLoadPlantConfig>),
     /// P3's fixed-wing point mass (input: thrust, load factor, bank; bounds enforced)
-    FixedWingLoadFactor(super::p3_config::FixedWingLoadFactorConfig),
+    FixedWingLoadFactor(super::fixed_wing_load_factor_config::FixedWingLoadFactorConfig),
 }
 
 /// Airframe shared by all fixed-wing agents (their masses are per agent).

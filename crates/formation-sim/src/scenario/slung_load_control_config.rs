@@ -12,9 +12,8 @@ use formation_core::{ParamError, Vec3};
 use serde::{Deserialize, Serialize};
 
 use super::slung_load_config::SlungLoadPlantConfig;
-use super::{PlantConfig, Scenario};
+use super::{AgentConfig, PlantConfig};
 use crate::ConfigError;
-use crate::controllers::AgentController;
 
 /// Which envelope the law enforces.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -125,11 +124,10 @@ impl SlungLoadTransportConfig {
         ]
     }
 
-    /// The core parameters of agent `i` on plant `plant` (paths from the document root).
+    /// The core parameters of `agent` on plant `plant` (paths from the document root).
     pub fn params(
         &self,
-        s: &Scenario,
-        i: usize,
+        agent: &AgentConfig,
         plant: &SlungLoadPlantConfig,
     ) -> Result<SlungLoadTransportParams<f64>, ConfigError> {
         let key = "controller.slung_load_transport";
@@ -159,7 +157,6 @@ impl SlungLoadTransportConfig {
                 return Err(ConfigError::new(format!("{key}.observer_rotational"), "give both observers or neither"));
             }
         };
-        let agent = &s.agents[i];
         Ok(SlungLoadTransportParams {
             mass: agent.mass,
             gravity: plant.gravity,
@@ -190,27 +187,27 @@ impl SlungLoadTransportConfig {
         })
     }
 
-    /// Agent `i`'s controller, after the checks across plant, agents and envelopes.
-    pub fn build(&self, s: &Scenario, i: usize) -> Result<Box<dyn AgentController>, ConfigError> {
-        Ok(Box::new(self.controller(s, i)?))
-    }
-
     /// Agent `i`'s core controller (what `build` boxes; the safety filter wraps it), checked.
-    pub fn controller(&self, s: &Scenario, i: usize) -> Result<SlungLoadTransport<f64>, ConfigError> {
-        let PlantConfig::QuadrotorSlungLoad(plant) = &s.plant else {
+    pub fn controller(
+        &self,
+        agent: &AgentConfig,
+        i: usize,
+        plant: &PlantConfig,
+    ) -> Result<SlungLoadTransport<f64>, ConfigError> {
+        let PlantConfig::QuadrotorSlungLoad(plant) = plant else {
             return Err(ConfigError::new(
                 "plant",
-                format!("`slung_load_transport` needs `[plant.quadrotor_slung_load]`, not `{}`", s.plant.name()),
+                format!("`slung_load_transport` needs `[plant.quadrotor_slung_load]`, not `{}`", plant.name()),
             ));
         };
         let key = "controller.slung_load_transport";
         if !(self.max_tilt_deg > 0.0 && self.max_tilt_deg < 90.0) {
             return Err(ConfigError::new(format!("{key}.max_tilt_deg"), "must lie strictly between 0 and 90 degrees"));
         }
-        check_geometry(s, i, plant)?;
-        let params = self.params(s, i, plant)?;
+        check_geometry(agent, i, plant)?;
+        let params = self.params(agent, plant)?;
         if self.envelope != EnvelopeChoice::None {
-            self.check_initial_error(s, i)?;
+            self.check_initial_error(agent, i)?;
         }
         SlungLoadTransport::new(params).map_err(|e| match e.parameter() {
             "mass" => ConfigError::new(format!("agents[{i}].mass"), e.to_string()),
@@ -222,9 +219,8 @@ impl SlungLoadTransportConfig {
     }
 
     /// `e(0) = zeta_l^d(0) + delta_i - zeta_i(0)` must lie inside its envelope on every axis.
-    fn check_initial_error(&self, s: &Scenario, i: usize) -> Result<(), ConfigError> {
+    fn check_initial_error(&self, a: &AgentConfig, i: usize) -> Result<(), ConfigError> {
         let kind = if self.envelope == EnvelopeChoice::Fixed { EnvelopeKind::Fixed } else { EnvelopeKind::Adaptive };
-        let a = &s.agents[i];
         let e0 = self.load_trajectory.at(0.0).position + a.offset() - a.initial_position();
         for (k, row) in [(0, self.envelope_xy), (1, self.envelope_xy), (2, self.envelope_z)] {
             let env = Envelope::new(row, kind)
@@ -248,10 +244,9 @@ impl SlungLoadTransportConfig {
 }
 
 /// Offsets reachable with taut cables, initial cables taut and not stretching, drones above the load.
-fn check_geometry(s: &Scenario, i: usize, plant: &SlungLoadPlantConfig) -> Result<(), ConfigError> {
+fn check_geometry(a: &AgentConfig, i: usize, plant: &SlungLoadPlantConfig) -> Result<(), ConfigError> {
     let l = plant.cable_length;
     let tol = 1e-3 * l;
-    let a = &s.agents[i];
     let Some(offset) = a.formation_offset.map(Vec3::from) else {
         return Err(ConfigError::new(
             format!("agents[{i}].formation_offset"),
@@ -288,24 +283,6 @@ fn check_geometry(s: &Scenario, i: usize, plant: &SlungLoadPlantConfig) -> Resul
         return Err(ConfigError::new(
             format!("agents[{i}].velocity"),
             "the cable would stretch: the drone must start with no speed along its cable relative to the load",
-        ));
-    }
-    Ok(())
-}
-
-/// The checks across sections for the P2 plant: its controller, calm `[disturbance.wind]`, at most 16 drones.
-pub fn check_slung_load(s: &Scenario) -> Result<(), ConfigError> {
-    let PlantConfig::QuadrotorSlungLoad(_) = &s.plant else { return Ok(()) };
-    if s.agents.len() > crate::plant::quadrotor_slung_load::MAX_SLUNG_DRONES {
-        return Err(ConfigError::new(
-            "agents",
-            format!("at most {} drones carry one load", crate::plant::quadrotor_slung_load::MAX_SLUNG_DRONES),
-        ));
-    }
-    if !matches!(s.controller, super::ControllerConfig::SlungLoadTransport(_)) {
-        return Err(ConfigError::new(
-            "plant",
-            format!("`[plant.quadrotor_slung_load]` is flown by `slung_load_transport`, not `{}`", s.controller.name()),
         ));
     }
     Ok(())

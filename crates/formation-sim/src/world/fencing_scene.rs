@@ -5,7 +5,7 @@ use formation_core::{Actuation, ObstacleReading, TargetReading, Vec3};
 
 use super::{Obstacles, TargetConfig};
 use crate::ConfigError;
-use crate::controllers::TickRecord;
+use crate::agent::TickRecord;
 use crate::metrics::{FencingBounds, FencingMetrics, FencingStep};
 use crate::scenario::{ControllerConfig, PlantConfig, Scenario};
 

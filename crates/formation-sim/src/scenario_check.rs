@@ -1,10 +1,15 @@
-//! Checks across sections: what makes a run meaningless is refused before it starts.
+//! Checks across sections: what makes a run meaningless is refused before it starts. The
+//! checks need the kinds (building every controller, resolving `[safety]`), the world and
+//! the network, so they sit above them; `Scenario::from_toml` and `validated` run them.
+
+use std::path::Path;
 
 use formation_core::Vec3;
 
-use super::{PlantConfig, Scenario};
 use crate::ConfigError;
-use crate::controllers::build_controller;
+use crate::kinds::{build_controller, controller_kind, safety_settings};
+use crate::scenario::locate::{location_of, span_of_path};
+use crate::scenario::{PlantConfig, Scenario, ScenarioError};
 
 /// Every check of the scenario, each error with its key path from the document root.
 pub fn validate(s: &Scenario) -> Result<(), ConfigError> {
@@ -47,18 +52,17 @@ pub fn validate(s: &Scenario) -> Result<(), ConfigError> {
         ));
     }
     check_leader(s)?;
-    super::slung_load_control_config::check_slung_load(s)?;
-    super::p3_config::validate_p3(s)?;
+    check_slung_load(s)?;
+    validate_target_fencing(s)?;
     for i in 0..s.agents.len() {
         build_controller(s, i)?;
     }
-    if let Some(safety) = &s.safety {
-        safety.resolve(s).map_err(|e| e.within("safety"))?;
-    }
+    let kind = controller_kind(&s.controller)?;
+    safety_settings(s, &*kind)?;
     if let Some(c) = &s.compare {
         c.validate(s).map_err(|e| e.within("compare"))?;
     }
-    if s.controller.needs_strong_connectivity() {
+    if kind.needs_strong_connectivity() {
         check_strong_connectivity(s)?;
     }
     for (i, c) in s.claims.iter().enumerate() {
@@ -91,7 +95,7 @@ fn check_leader(s: &Scenario) -> Result<(), ConfigError> {
     if let Some(l) = &s.leader {
         l.validate(n).map_err(|e| e.within("leader"))?;
     }
-    if !s.controller.follows_leader() {
+    if !controller_kind(&s.controller)?.follows_leader() {
         return Ok(());
     }
     let Some(leader) = &s.leader else {
@@ -138,7 +142,7 @@ fn check_leader(s: &Scenario) -> Result<(), ConfigError> {
 }
 
 fn check_initial_separation(s: &Scenario) -> Result<(), ConfigError> {
-    let Some(d) = s.controller.safety_distance() else { return Ok(()) };
+    let Some(d) = controller_kind(&s.controller)?.safety_distance() else { return Ok(()) };
     let positions: Vec<Vec3<f64>> = s.agents.iter().map(|a| a.initial_position()).collect();
     for i in 0..positions.len() {
         for j in i + 1..positions.len() {
@@ -175,4 +179,106 @@ fn check_strong_connectivity(s: &Scenario) -> Result<(), ConfigError> {
 /// True when the wind section asks for no wind at all.
 fn is_calm(wind: &crate::world::WindConfig) -> bool {
     wind.mean == [0.0; 3] && wind.gusts.is_empty() && wind.turbulence.is_none()
+}
+
+/// P3's checks across sections: target present, obstacles well formed and clear of every start.
+fn validate_target_fencing(s: &Scenario) -> Result<(), ConfigError> {
+    if let Some(t) = &s.target {
+        t.validate().map_err(|e| e.within("target"))?;
+    }
+    let obstacles = crate::world::Obstacles::new(&s.obstacles).map_err(|e| e.within("obstacles"))?;
+    let body = match &s.controller {
+        crate::scenario::ControllerConfig::TargetFencing(c) => {
+            if s.target.is_none() {
+                return Err(ConfigError::new("target", "`target_fencing` fences a target: add a `[target]` section"));
+            }
+            c.body_radius
+        }
+        _ => 0.0,
+    };
+    for (i, a) in s.agents.iter().enumerate() {
+        let p: Vec3<f64> = a.initial_position();
+        for k in 0..obstacles.len() {
+            let d = obstacles.signed_distance(k, &p);
+            if d <= body {
+                return Err(ConfigError::new(
+                    format!("obstacles[{k}]"),
+                    format!(
+                        "obstacle {k} contains the start of agent {i} (its body of radius {body} m reaches {:.2} m into it)",
+                        body - d
+                    ),
+                ));
+            }
+        }
+    }
+    if let PlantConfig::FixedWingLoadFactor(p) = &s.plant {
+        let w = &s.disturbance.wind;
+        if w.mean != [0.0; 3] || !w.gusts.is_empty() || w.turbulence.is_some() {
+            return Err(ConfigError::new(
+                "disturbance.wind",
+                "P3's fixed-wing takes drag along the inertial velocity (no wind model): give disturbances as `forces`",
+            ));
+        }
+        for (i, a) in s.agents.iter().enumerate() {
+            let v = a.initial_velocity().norm();
+            if v <= p.stall_speed {
+                return Err(ConfigError::new(
+                    format!("agents[{i}].{}", if a.velocity.is_some() { "velocity" } else { "speed" }),
+                    format!("initial speed {v:.2} m/s is at or below the plant's `stall_speed` {} m/s", p.stall_speed),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The checks across sections for the P2 plant: its controller, calm `[disturbance.wind]`, at most 16 drones.
+fn check_slung_load(s: &Scenario) -> Result<(), ConfigError> {
+    let PlantConfig::QuadrotorSlungLoad(_) = &s.plant else { return Ok(()) };
+    if s.agents.len() > crate::plant::quadrotor_slung_load::MAX_SLUNG_DRONES {
+        return Err(ConfigError::new(
+            "agents",
+            format!("at most {} drones carry one load", crate::plant::quadrotor_slung_load::MAX_SLUNG_DRONES),
+        ));
+    }
+    if !matches!(s.controller, crate::scenario::ControllerConfig::SlungLoadTransport(_)) {
+        return Err(ConfigError::new(
+            "plant",
+            format!("`[plant.quadrotor_slung_load]` is flown by `slung_load_transport`, not `{}`", s.controller.name()),
+        ));
+    }
+    Ok(())
+}
+
+impl Scenario {
+    /// Reads and validates the scenario at `path`.
+    pub fn from_file(path: impl AsRef<Path>) -> Result<Self, ScenarioError> {
+        let path = path.as_ref();
+        let text =
+            std::fs::read_to_string(path).map_err(|source| ScenarioError::Io { path: path.to_path_buf(), source })?;
+        Self::from_toml(&text, &path.display().to_string())
+    }
+
+    /// Parses and validates scenario `text`; `file` names it in errors.
+    pub fn from_toml(text: &str, file: &str) -> Result<Self, ScenarioError> {
+        Self::parse(text, file)?.validated(text, file)
+    }
+
+    /// Validates a scenario built in code (`text` locates errors when given).
+    pub fn validated(self, text: &str, file: &str) -> Result<Self, ScenarioError> {
+        match validate(&self) {
+            Ok(()) => Ok(self),
+            Err(e) => {
+                let offset = span_of_path(text, &e.path).map_or(0, |s| s.start);
+                let at = location_of(text, offset);
+                Err(ScenarioError::Invalid {
+                    file: file.to_string(),
+                    key: e.path,
+                    line: at.line,
+                    column: at.column,
+                    message: e.message,
+                })
+            }
+        }
+    }
 }

@@ -5,7 +5,7 @@
 use formation_core::Vec3;
 use serde::Serialize;
 
-use super::step_response::{StepResponse, step_response};
+use crate::metrics::step_response::{StepResponse, step_response};
 use crate::scenario::Scenario;
 use crate::{RunOptions, SimError, Simulation};
 

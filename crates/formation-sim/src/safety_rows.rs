@@ -4,9 +4,9 @@
 
 use serde::Serialize;
 
-use super::safety_summary::{SafetySummary, filter_time_percentiles};
 use crate::Simulation;
 use crate::compare::Comparison;
+use crate::safety::safety_summary::{SafetySummary, filter_time_percentiles};
 
 /// One row's safety figures.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
@@ -32,7 +32,8 @@ impl SafetyRow {
     pub fn of(sim: &Simulation) -> Option<Self> {
         let s = sim.scenario();
         let section = s.safety.as_ref()?;
-        let d = section.safety_distance.or(s.controller.safety_distance()).unwrap_or(0.0);
+        let kind_distance = crate::kinds::controller_kind(&s.controller).ok().and_then(|k| k.safety_distance());
+        let d = section.safety_distance.or(kind_distance).unwrap_or(0.0);
         let m = sim.metrics().summary();
         let stats = sim.safety_stats();
         let summary = SafetySummary::of(stats.iter().copied());
