@@ -128,8 +128,8 @@ impl CellGrid {
         // `as` truncates, which is the floor for the positive values it sees (and a single
         // instruction, where `floor` is a call on x86-64 without SSE4.1); to `u32`, not
         // `usize`: the saturating `f64 -> u64` cast takes about three times the instructions
-        // on x86-64, and a larger `c` saturates to `u32::MAX`, clamped to the last cell as
-        // before (`rebuild` keeps every axis below `u32::MAX` cells)
+        // on x86-64, and a larger `c` saturates to `u32::MAX`, which is clamped to the last
+        // cell (`rebuild` keeps every axis below `u32::MAX` cells)
         let along = |x: f64, origin: f64, cells: usize| {
             let c = (x - origin) / self.cell;
             if c <= 0.0 { 0 } else { (c as u32 as usize).min(cells - 1) }
