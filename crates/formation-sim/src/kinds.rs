@@ -12,6 +12,8 @@ pub mod dmpc;
 pub mod improved_smc;
 pub mod kinematic_law;
 pub mod pbsmc;
+pub mod plant_kind;
+pub mod plants;
 pub mod quadrotor_law;
 pub mod registry;
 pub mod safety_bound;
@@ -20,6 +22,8 @@ pub mod target_fencing;
 
 pub use build::{agent_context, build_agent_controller, build_agent_controllers, build_controller, safety_settings};
 pub use controller_kind::{AgentContext, ControllerKind, FilterPoint};
+pub use plant_kind::PlantKind;
+pub use plants::{build_plant, plant_kind};
 pub use quadrotor_law::DELAY_CAPACITY;
 pub use registry::{KindRef, controller_kind, register_controller, registered_controllers, section};
 pub use safety_bound::resolve_safety;

@@ -100,7 +100,7 @@ impl Simulation {
     pub fn new(scenario: Scenario, source: &str, options: RunOptions) -> Result<Self, SimError> {
         let n = scenario.agents.len();
         let seed = scenario.simulation.seed;
-        let plant = AnyPlant::from_scenario(&scenario);
+        let plant = crate::kinds::build_plant(&scenario);
         let controllers = crate::kinds::build_agent_controllers(&scenario)?;
         let x = plant.initial_state();
         let own: Vec<OwnState<f64>> = (0..n).map(|i| plant.own_state(&x, i)).collect();

@@ -6,7 +6,6 @@ use super::{
     DoubleIntegrator, Environment, FixedWingPointMass, KinematicFixedWing, LimitActivity, Plant, PlantFault, Quadrotor,
     Swarm,
 };
-use crate::scenario::{PlantConfig, Scenario};
 
 /// Every plant the scenarios can name.
 #[derive(Clone, Debug)]
@@ -23,73 +22,6 @@ pub enum AnyPlant {
     SlungLoad(Box<super::QuadrotorSlungLoad>),
     /// P3's fixed-wing with thrust, load factor and bank
     LoadFactor(Swarm<super::FixedWingLoadFactor>),
-}
-
-impl AnyPlant {
-    /// The plant of a validated scenario.
-    pub fn from_scenario(s: &Scenario) -> Self {
-        match &s.plant {
-            PlantConfig::FixedWingPointMass(c) => AnyPlant::FixedWing(Swarm::new(
-                s.agents
-                    .iter()
-                    .map(|a| FixedWingPointMass {
-                        airframe: c.airframe(a.mass),
-                        position: a.initial_position(),
-                        velocity: a.initial_velocity(),
-                        min_speed: c.min_speed,
-                        max_speed: c.max_speed,
-                    })
-                    .collect(),
-            )),
-            PlantConfig::DoubleIntegrator(c) => AnyPlant::DoubleIntegrator(Swarm::new(
-                s.agents
-                    .iter()
-                    .map(|a| DoubleIntegrator {
-                        mass: a.mass,
-                        position: a.initial_position(),
-                        velocity: a.initial_velocity(),
-                        max_speed: c.max_speed,
-                    })
-                    .collect(),
-            )),
-            PlantConfig::Quadrotor(c) => {
-                AnyPlant::Quadrotor(Swarm::new(s.agents.iter().map(|a| c.quadrotor(a)).collect()))
-            }
-            PlantConfig::KinematicFixedWing(limits) => AnyPlant::Kinematic(Swarm::new(
-                s.agents
-                    .iter()
-                    .map(|a| KinematicFixedWing {
-                        limits: *limits,
-                        position: a.initial_position(),
-                        kinematics: a.initial_kinematics(),
-                    })
-                    .collect(),
-            )),
-            PlantConfig::QuadrotorSlungLoad(c) => AnyPlant::SlungLoad(Box::new(super::QuadrotorSlungLoad::new(
-                (**c).clone(),
-                s.agents
-                    .iter()
-                    .map(|a| super::quadrotor_slung_load::SlungDrone {
-                        mass: a.mass,
-                        position: a.initial_position(),
-                        velocity: a.initial_velocity(),
-                    })
-                    .collect(),
-            ))),
-            PlantConfig::FixedWingLoadFactor(c) => AnyPlant::LoadFactor(Swarm::new(
-                s.agents
-                    .iter()
-                    .map(|a| super::FixedWingLoadFactor {
-                        model: c.model(a.mass),
-                        position: a.initial_position(),
-                        velocity: a.initial_velocity(),
-                        stall_speed: c.stall_speed,
-                        max_speed: c.max_speed,
-                    })
-                    .collect(),
-            )),
-        }
-    }
 }
 
 macro_rules! each {
