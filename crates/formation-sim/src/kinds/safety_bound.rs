@@ -8,29 +8,42 @@ use formation_core::safety::{BarrierKind, CbfFilter, CbfFilterParams, InputPolyt
 use super::controller_kind::{ControllerKind, FilterPoint};
 use crate::ConfigError;
 use crate::safety::safety_config::{
-    FILTER_CAPACITY, FilterKind, ResolvedSafety, SafetyConfig, SlungLoadBound, WindAxisBound,
+    FILTER_CAPACITY, FilterKind, ResolvedSafety, SafetyBound, SafetyConfig, SlungLoadBound, WindAxisBound,
 };
 use crate::scenario::{PlantConfig, Scenario};
 
-/// The plant's bound as the filter holds it (at most one is set).
-#[derive(Default)]
-struct PlantBounds {
-    thrust_load_bank: Option<ThrustLoadBankModel<f64>>,
-    quadrotor: Option<InputPolytope<f64>>,
-    /// gravity, largest tilt [rad] and specific thrust [m/s^2] behind `quadrotor`
-    quadrotor_limits: (f64, f64, f64),
-    kinematic: Option<KinematicLimits<f64>>,
-    slung_load: Option<SlungLoadBound>,
-    wind_axis: Option<WindAxisBound>,
+/// The plant's input set where the kind's command enters it, before the force bound is known.
+enum PlantSet {
+    /// no set of the plant's own: a per-axis force box
+    ForceBox,
+    /// P0's wind axes
+    WindAxis(WindAxisBound),
+    /// P3's `T, n, phi`
+    ThrustLoadBank(ThrustLoadBankModel<f64>),
+    /// P4's tilt and thrust polytope, with its gravity, tilt [rad] and specific thrust [m/s^2]
+    Quadrotor(InputPolytope<f64>, (f64, f64, f64)),
+    /// P1's lags and limits
+    Kinematic(KinematicLimits<f64>),
+    /// P2's `U1` and tilt limits
+    SlungLoad(SlungLoadBound),
 }
 
-impl PlantBounds {
-    /// Whether the bound is the plant's own set rather than a force box.
+impl PlantSet {
+    /// The filter's bound, given the per-axis force bound (used by the force box and the wind axes).
+    fn with_force(self, max_force: f64) -> SafetyBound {
+        match self {
+            PlantSet::ForceBox => SafetyBound::ForceBox { max_force },
+            PlantSet::WindAxis(plant) => SafetyBound::WindAxis { plant, max_force },
+            PlantSet::ThrustLoadBank(m) => SafetyBound::ThrustLoadBank(m),
+            PlantSet::Quadrotor(p, _) => SafetyBound::Quadrotor(p),
+            PlantSet::Kinematic(l) => SafetyBound::Kinematic(l),
+            PlantSet::SlungLoad(b) => SafetyBound::SlungLoad(b),
+        }
+    }
+
+    /// Whether the set is the plant's own rather than bounded by a force.
     fn is_plant_set(&self) -> bool {
-        self.thrust_load_bank.is_some()
-            || self.quadrotor.is_some()
-            || self.kinematic.is_some()
-            || self.slung_load.is_some()
+        !matches!(self, PlantSet::ForceBox | PlantSet::WindAxis(_))
     }
 }
 
@@ -44,9 +57,9 @@ pub fn resolve_safety(
     if section.filter == FilterKind::None {
         return Ok(None);
     }
-    let bounds = plant_bounds(s, kind)?;
-    let (safety_distance, max_force) = distance_and_force(section, kind, &bounds)?;
-    let (neighbour, braking) = acceleration_defaults(section, s, &bounds, max_force)?;
+    let set = plant_set(s, kind)?;
+    let (safety_distance, max_force) = distance_and_force(section, kind, &set)?;
+    let (neighbour, braking) = acceleration_defaults(section, s, &set, max_force)?;
     let params = CbfFilterParams {
         safety_distance,
         obstacle_clearance: section.obstacle_clearance,
@@ -67,23 +80,19 @@ pub fn resolve_safety(
         };
         ConfigError::new(key, e.to_string())
     })?;
-    let (attitude_lag_time_constant, deadlock) = quadrotor_extras(section, s, kind, bounds.quadrotor.is_some())?;
+    let on_quadrotor = matches!(set, PlantSet::Quadrotor(..));
+    let (attitude_lag_time_constant, deadlock) = quadrotor_extras(section, s, kind, on_quadrotor)?;
     Ok(Some(ResolvedSafety {
         params,
-        max_force,
         solver: section.solver,
-        wind_axis: bounds.wind_axis,
-        thrust_load_bank: bounds.thrust_load_bank,
-        quadrotor: bounds.quadrotor,
-        kinematic: bounds.kinematic,
-        slung_load: bounds.slung_load,
+        bound: set.with_force(max_force),
         attitude_lag_time_constant,
         deadlock,
     }))
 }
 
-/// The plant's bound where `kind`'s command enters it, or the refusal of a pairing the filter does not serve.
-fn plant_bounds(s: &Scenario, kind: &dyn ControllerKind) -> Result<PlantBounds, ConfigError> {
+/// The plant's set where `kind`'s command enters it, or the refusal of a pairing the filter does not serve.
+fn plant_set(s: &Scenario, kind: &dyn ControllerKind) -> Result<PlantSet, ConfigError> {
     let first_mass = s.agents.first().map_or(1.0, |a| a.mass);
     let thrust_load_bank = match &s.plant {
         PlantConfig::FixedWingLoadFactor(c) if c.load_factor[0] <= 0.0 => Some(c.model(first_mass)),
@@ -115,14 +124,22 @@ fn plant_bounds(s: &Scenario, kind: &dyn ControllerKind) -> Result<PlantBounds, 
         }
         _ => None,
     };
-    Ok(PlantBounds { thrust_load_bank, quadrotor, quadrotor_limits, kinematic, slung_load, wind_axis })
+    // the plant decides which (at most one) is set
+    Ok(match (thrust_load_bank, quadrotor, kinematic, slung_load, wind_axis) {
+        (Some(m), ..) => PlantSet::ThrustLoadBank(m),
+        (_, Some(p), ..) => PlantSet::Quadrotor(p, quadrotor_limits),
+        (_, _, Some(l), ..) => PlantSet::Kinematic(l),
+        (_, _, _, Some(b), _) => PlantSet::SlungLoad(b),
+        (_, _, _, _, Some(w)) => PlantSet::WindAxis(w),
+        _ => PlantSet::ForceBox,
+    })
 }
 
 /// The separation to keep and the per-axis force bound, from the section or the kind.
 fn distance_and_force(
     section: &SafetyConfig,
     kind: &dyn ControllerKind,
-    bounds: &PlantBounds,
+    set: &PlantSet,
 ) -> Result<(f64, f64), ConfigError> {
     let Some(safety_distance) = section.safety_distance.or(kind.safety_distance()) else {
         return Err(ConfigError::new(
@@ -134,7 +151,7 @@ fn distance_and_force(
         Some(f) => f,
         // the bound is the plant's own set (T, n, phi; tilt and thrust; lags and limits; U1 and
         // tilt), not a force box: the force bound is unused there
-        None if bounds.is_plant_set() => 1.0,
+        None if set.is_plant_set() => 1.0,
         None => {
             return Err(ConfigError::new(
                 "max_force",
@@ -154,33 +171,29 @@ fn distance_and_force(
 fn acceleration_defaults(
     section: &SafetyConfig,
     s: &Scenario,
-    bounds: &PlantBounds,
+    set: &PlantSet,
     max_force: f64,
 ) -> Result<(f64, f64), ConfigError> {
     let lightest = s.agents.iter().map(|a| a.mass).fold(f64::INFINITY, f64::min);
     let heaviest = s.agents.iter().map(|a| a.mass).fold(0.0, f64::max);
-    if let Some(m) = &bounds.thrust_load_bank {
-        // |a + g e_z| <= g n_max (normal) + T_max / m (path): a bound on any neighbour's
-        if section.barrier == BarrierKind::Braking && section.braking_acceleration.is_none() {
-            return Err(ConfigError::new(
-                "braking_acceleration",
-                "on `[plant.fixed_wing_load_factor]` the braking barrier needs the braking acceleration its T, n, phi bounds guarantee: give it here (docs/safety.md)",
-            ));
+    match set {
+        PlantSet::ThrustLoadBank(m) => {
+            // |a + g e_z| <= g n_max (normal) + T_max / m (path): a bound on any neighbour's
+            if section.barrier == BarrierKind::Braking && section.braking_acceleration.is_none() {
+                return Err(ConfigError::new(
+                    "braking_acceleration",
+                    "on `[plant.fixed_wing_load_factor]` the braking barrier needs the braking acceleration its T, n, phi bounds guarantee: give it here (docs/safety.md)",
+                ));
+            }
+            let g = m.airframe.gravity;
+            let l = &m.limits;
+            Ok((g * (l.load_factor[1].abs().max(l.load_factor[0].abs()) + 1.0) + l.thrust[1] / lightest, 1.0))
         }
-        let g = m.airframe.gravity;
-        let l = &m.limits;
-        return Ok((g * (l.load_factor[1].abs().max(l.load_factor[0].abs()) + 1.0) + l.thrust[1] / lightest, 1.0));
+        PlantSet::Quadrotor(_, limits) => Ok(quadrotor_defaults(*limits)),
+        PlantSet::Kinematic(l) => kinematic_defaults(section, Some(l)),
+        PlantSet::SlungLoad(b) => Ok(slung_load_defaults(b, lightest, heaviest)),
+        PlantSet::ForceBox | PlantSet::WindAxis(_) => Ok((3f64.sqrt() * max_force / lightest, max_force / heaviest)),
     }
-    if bounds.quadrotor.is_some() {
-        return Ok(quadrotor_defaults(bounds.quadrotor_limits));
-    }
-    if bounds.kinematic.is_some() {
-        return kinematic_defaults(section, bounds.kinematic.as_ref());
-    }
-    if let Some(b) = &bounds.slung_load {
-        return Ok(slung_load_defaults(b, lightest, heaviest));
-    }
-    Ok((3f64.sqrt() * max_force / lightest, max_force / heaviest))
 }
 
 /// Gravity, largest tilt [rad] and specific thrust [m/s^2] of the quadrotors under P4's controllers.

@@ -5,7 +5,7 @@ use super::controller_kind::{AgentContext, ControllerKind, FilterPoint};
 use crate::ConfigError;
 use crate::agent::AgentController;
 use crate::safety::FilteredQuadrotor;
-use crate::safety::safety_config::ResolvedSafety;
+use crate::safety::safety_config::{ResolvedSafety, SafetyBound};
 use crate::scenario::slung_load_control_config::SlungLoadTransportConfig;
 
 impl ControllerKind for SlungLoadTransportConfig {
@@ -24,7 +24,10 @@ impl ControllerKind for SlungLoadTransportConfig {
     ) -> Result<Box<dyn AgentController>, ConfigError> {
         let ctrl = self.controller(ctx.agent(), ctx.index, ctx.plant)?;
         // the gravity only serves the attitude-lag margin, which is refused on this plant
-        let gravity = settings.slung_load.map_or(0.0, |b| b.gravity);
+        let gravity = match settings.bound {
+            SafetyBound::SlungLoad(b) => b.gravity,
+            _ => 0.0,
+        };
         let filtered = FilteredQuadrotor::new(ctrl, ctx.index, ctx.agent().mass, gravity, settings)
             .map_err(crate::safety::safety_param_error)?;
         Ok(Box::new(filtered))

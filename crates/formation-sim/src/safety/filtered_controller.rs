@@ -12,7 +12,7 @@ use formation_core::safety::{
 use formation_core::{Actuation, Observation, OwnState, SHARED_LEN, Vec3};
 
 use super::clarabel_projection::{ProjectionStatus, project_with_clarabel};
-use super::safety_config::{FILTER_CAPACITY, ResolvedSafety, SolverKind};
+use super::safety_config::{FILTER_CAPACITY, ResolvedSafety, SafetyBound, SolverKind};
 use crate::agent::{AgentController, InfeasibleEvent, SafetyStats, TickRecord};
 
 /// A controller wrapped by the filter.
@@ -42,7 +42,10 @@ impl FilteredController {
             mass,
             settings,
             stats: SafetyStats::default(),
-            last_lift: settings.wind_axis.map_or(0.0, |w| mass * w.airframe.gravity),
+            last_lift: match settings.bound {
+                SafetyBound::WindAxis { plant, .. } => mass * plant.airframe.gravity,
+                _ => 0.0,
+            },
         })
     }
 
@@ -55,11 +58,10 @@ impl FilteredController {
     /// it produces, filtered inside the controller's bound mapped likewise, and mapped back
     /// (docs/safety.md, "Fixed-wing point mass").
     fn tick_wind_axis(&mut self, observation: &Observation<'_, f64>, nominal_force: Vec3<f64>, out: &mut TickRecord) {
-        let Some(plant) = self.settings.wind_axis else { return };
+        let SafetyBound::WindAxis { plant, max_force: b } = self.settings.bound else { return };
         let started = Instant::now();
         let airframe = formation_core::model::FixedWingParams { mass: self.mass, ..plant.airframe };
         let v = observation.own.velocity;
-        let b = self.settings.max_force;
         let center = if plant.around_trim {
             wind_axis_trim(&airframe, &v, self.last_lift).unwrap_or_else(Vec3::zeros)
         } else {
@@ -98,7 +100,7 @@ impl FilteredController {
         nominal_input: Vec3<f64>,
         out: &mut TickRecord,
     ) {
-        let Some(model) = self.settings.thrust_load_bank else { return };
+        let SafetyBound::ThrustLoadBank(model) = self.settings.bound else { return };
         let started = Instant::now();
         let model = formation_core::model::ThrustLoadBankModel {
             airframe: formation_core::model::FixedWingParams { mass: self.mass, ..model.airframe },
@@ -217,12 +219,14 @@ impl AgentController for FilteredController {
             self.tick_thrust_load_bank(observation, nominal_input, out);
             return;
         }
-        let Some(Actuation::Force(nominal_force)) = out.actuation else {
-            // only force-commanding controllers reach here (`SafetyConfig::resolve`)
+        let (Some(Actuation::Force(nominal_force)), SafetyBound::ForceBox { max_force }) =
+            (out.actuation, self.settings.bound)
+        else {
+            // only force-commanding controllers on the double integrator reach here (`resolve_safety`)
             return;
         };
         let started = Instant::now();
-        let bound = self.settings.max_force / self.mass;
+        let bound = max_force / self.mass;
         let nominal = nominal_force / self.mass;
         let mut cmd = self.filter.filter(observation, nominal, Vec3::repeat(-bound), Vec3::repeat(bound));
         if self.settings.solver == SolverKind::Clarabel {

@@ -11,7 +11,7 @@ use formation_core::{Observation, TickFlags, Vec3};
 
 use super::filter_in_tick::{FilterInTick, TickFilter};
 use super::filtered_controller::clarabel_in;
-use super::safety_config::{FILTER_CAPACITY, ResolvedSafety, SolverKind};
+use super::safety_config::{FILTER_CAPACITY, ResolvedSafety, SafetyBound, SolverKind};
 use crate::ConfigError;
 use crate::agent::AgentController;
 
@@ -72,7 +72,7 @@ impl TickFilter for KinematicFilter {
 pub type FilteredKinematic<C> = FilterInTick<C, KinematicFilter>;
 
 /// Drone `agent`'s P1 controller (`mass` [kg], for logging forces) behind the filter;
-/// `settings.kinematic` holds the limits (set by `resolve` on `[plant.kinematic_fixed_wing]`).
+/// `settings.bound` holds the limits (set by `resolve_safety` on `[plant.kinematic_fixed_wing]`).
 pub fn filtered_kinematic<C: FilteredTick<f64> + Send + 'static>(
     controller: C,
     agent: usize,
@@ -80,7 +80,7 @@ pub fn filtered_kinematic<C: FilteredTick<f64> + Send + 'static>(
     settings: ResolvedSafety,
 ) -> Result<Box<dyn AgentController>, ConfigError> {
     let filter = CbfFilter::new(settings.params).map_err(super::safety_param_error)?;
-    let Some(limits) = settings.kinematic else {
+    let SafetyBound::Kinematic(limits) = settings.bound else {
         return Err(ConfigError::new("safety.filter", "no kinematic limits resolved for the P1 filter"));
     };
     let filter = KinematicFilter { filter, limits, solver: settings.solver };

@@ -15,7 +15,7 @@ use formation_core::{Observation, TickFlags, Vec3};
 
 use super::filter_in_tick::{FilterInTick, TickFilter};
 use super::filtered_controller::clarabel_in;
-use super::safety_config::{FILTER_CAPACITY, ResolvedSafety, SlungLoadBound, SolverKind};
+use super::safety_config::{FILTER_CAPACITY, ResolvedSafety, SafetyBound, SlungLoadBound, SolverKind};
 
 /// What bounds a drone's commanded acceleration.
 // one per drone, built once and never moved in a tick: the size difference does not matter
@@ -156,8 +156,8 @@ impl TickFilter for QuadrotorFilter {
 pub type FilteredQuadrotor<C> = FilterInTick<C, QuadrotorFilter>;
 
 impl<C> FilteredQuadrotor<C> {
-    /// Wraps drone `agent`'s controller (`mass` [kg], `gravity` [m/s^2]); `settings.quadrotor` holds
-    /// P4's polytope, `settings.slung_load` P2's limits (checked by `resolve`).
+    /// Wraps drone `agent`'s controller (`mass` [kg], `gravity` [m/s^2]); `settings.bound` holds
+    /// P4's polytope or P2's limits (checked by `resolve_safety`).
     pub fn new(
         inner: C,
         agent: usize,
@@ -167,9 +167,11 @@ impl<C> FilteredQuadrotor<C> {
     ) -> Result<Self, formation_core::ParamError> {
         let filter = QuadrotorFilter {
             filter: CbfFilter::new(settings.params)?,
-            bound: match (settings.quadrotor, settings.slung_load) {
-                (_, Some(limits)) => AccelerationBound::SlungLoad { limits, mass },
-                (p, None) => AccelerationBound::Fixed(p.unwrap_or_else(InputPolytope::empty)),
+            bound: match settings.bound {
+                SafetyBound::SlungLoad(limits) => AccelerationBound::SlungLoad { limits, mass },
+                SafetyBound::Quadrotor(p) => AccelerationBound::Fixed(p),
+                // `resolve_safety` gives quadrotor controllers one of the two
+                _ => AccelerationBound::Fixed(InputPolytope::empty()),
             },
             solver: settings.solver,
             extras: QuadrotorExtras {

@@ -117,30 +117,46 @@ fn max_iterations() -> u16 {
 pub struct ResolvedSafety {
     /// the core filter's parameters (accelerations in m/s^2)
     pub params: CbfFilterParams<f64>,
-    /// per-axis force bound [N]
-    pub max_force: f64,
     /// the solver
     pub solver: SolverKind,
-    /// on P0's fixed-wing point mass: the airframe (its mass set per drone) and whether
-    /// the bound is around the trim (`saturation_scope = "manoeuvre"`) or the whole input
-    pub wind_axis: Option<WindAxisBound>,
-    /// on P3's fixed-wing (`[plant.fixed_wing_load_factor]`): its model and `T, n, phi` bounds
-    /// (mass: the first drone's; each wrapper sets its own)
-    pub thrust_load_bank: Option<ThrustLoadBankModel<f64>>,
-    /// on `[plant.quadrotor]` under P4's controllers: the inner polytope of the accelerations
-    /// the tilt and thrust limits reach (the same for every drone: thrust-to-weight is common)
-    pub quadrotor: Option<InputPolytope<f64>>,
-    /// on P1's `[plant.kinematic_fixed_wing]` under P1's controllers: the lags and Table 1
-    /// limits, whose box in the path frame is rebuilt from each drone's state every tick
-    pub kinematic: Option<KinematicLimits<f64>>,
-    /// on `[plant.quadrotor_slung_load]` (P2's controller): the limits of its polytope, built per
-    /// tick from the drone's attitude and shifted by the EDO's estimate (docs/safety.md, "P2's slung load")
-    pub slung_load: Option<SlungLoadBound>,
+    /// the input set the filtered command must stay in
+    pub bound: SafetyBound,
     /// on the quadrotor with `attitude_lag_margin`: the attitude loop's time constant
     /// `1 / angle_gain` (the slower of roll and pitch) [s]
     pub attitude_lag_time_constant: Option<f64>,
     /// on the quadrotor with `deadlock_bias > 0`: the right-hand rule
     pub deadlock: Option<RightHandRule<f64>>,
+}
+
+/// The input set the filter holds, the plant's where the controller's command enters it.
+// one per drone, copied once into its wrapper: the size difference does not matter
+#[allow(clippy::large_enum_variant)]
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum SafetyBound {
+    /// the double integrator: `|F_k| <= max_force` on each axis [N]
+    ForceBox {
+        /// per-axis force bound [N]
+        max_force: f64,
+    },
+    /// P0's fixed-wing point mass: the wind-axis force bound mapped to inertial acceleration
+    WindAxis {
+        /// the airframe and whether the bound is around trim
+        plant: WindAxisBound,
+        /// per-axis force bound [N]
+        max_force: f64,
+    },
+    /// P3's fixed-wing (`[plant.fixed_wing_load_factor]`): its model and `T, n, phi` bounds
+    /// (mass: the first drone's; each wrapper sets its own)
+    ThrustLoadBank(ThrustLoadBankModel<f64>),
+    /// `[plant.quadrotor]` under P4's controllers: the inner polytope of the accelerations the
+    /// tilt and thrust limits reach (the same for every drone: thrust-to-weight is common)
+    Quadrotor(InputPolytope<f64>),
+    /// P1's `[plant.kinematic_fixed_wing]`: the lags and Table 1 limits, whose box in the path
+    /// frame is rebuilt from each drone's state every tick
+    Kinematic(KinematicLimits<f64>),
+    /// `[plant.quadrotor_slung_load]` (P2's controller): the limits of its polytope, built per
+    /// tick from the drone's attitude and shifted by the EDO's estimate (docs/safety.md, "P2's slung load")
+    SlungLoad(SlungLoadBound),
 }
 
 /// P2's input limits as the filter bounds them: `U1 <= thrust_limit` and the tilt limit.
