@@ -4,6 +4,8 @@
 //! errors against their prescribed envelopes (P2 eqs. (16)-(18)) and P2 Table 4's position
 //! and attitude MSE (errors to the formation slot `zeta_l^d + delta_i`, as `formation compare` tabulates them).
 
+use std::any::Any;
+
 use formation_core::Vec3;
 use formation_core::formation::load_trajectory::LoadTrajectoryParams;
 use serde::Serialize;
@@ -11,8 +13,10 @@ use serde::Serialize;
 use crate::controllers::TickRecord;
 use crate::plant::slung_load_reading::SlungLoadReading;
 use crate::plant::{AnyPlant, Environment};
-use crate::record::PayloadFrame;
+use crate::record::{PayloadFrame, RecordError, Recorder};
 use crate::scenario::{ControllerConfig, Scenario};
+use crate::summary::Summary;
+use crate::world::{StepState, WorldExtension};
 
 /// `summary.json` lists at most this many slack stretches (the first ones); it counts all.
 pub const MAX_SLACK_EVENTS: usize = 100;
@@ -264,6 +268,30 @@ impl PayloadWatch {
             position_mse: with_reference(self.position_sq / steps),
             attitude_mse: with_envelopes(self.attitude_sq / self.envelope_samples.max(1) as f64),
         }
+    }
+}
+
+/// P2's load in the simulation: watched after every step, its `/payload` frame logged with
+/// the step's frame, its figures summarised.
+impl WorldExtension for PayloadWatch {
+    fn sample(&mut self, step: &StepState<'_>) {
+        let StepState { time, plant, x, inputs, world, positions, ticks, .. } = *step;
+        PayloadWatch::sample(self, time, plant, x, inputs, world, positions, ticks);
+    }
+
+    fn record(&self, t: f64, recorder: &mut Recorder) -> Result<(), RecordError> {
+        match self.frame(t) {
+            Some(p) => recorder.write_payload(&p),
+            None => Ok(()),
+        }
+    }
+
+    fn summarise(&self, scenario: &Scenario, summary: Summary) -> Summary {
+        summary.with_payload(scenario, self.summary())
+    }
+
+    fn as_any(&self) -> &dyn Any {
+        self
     }
 }
 

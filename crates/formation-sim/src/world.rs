@@ -1,5 +1,6 @@
-//! The world around the drones. So far its disturbance side: explicit force disturbances
-//! `d_i` (P0, P1) and the wind at each drone (mean, gusts, Dryden turbulence).
+//! The world around the drones: explicit force disturbances `d_i` (P0, P1) and the wind at
+//! each drone (mean, gusts, Dryden turbulence), and the extensions a scenario adds (P3's
+//! target and obstacles, P2's load watch) behind one interface ([`WorldExtension`]).
 //!
 //! Frames and units: inertial frame with x east, y north, z up; forces in N, wind in m/s,
 //! time in s. Everything is deterministic for a given seed.
@@ -7,6 +8,7 @@
 pub mod agent_selector;
 pub mod disturbance;
 pub mod dryden;
+pub mod extension;
 pub mod fencing_scene;
 pub mod gust;
 pub mod obstacles;
@@ -16,6 +18,7 @@ pub mod target;
 pub use agent_selector::AgentSelector;
 pub use disturbance::{DisturbanceConfig, Disturbances, ForceDisturbance, WindConfig};
 pub use dryden::{DrydenConfig, DrydenFilter, DrydenParameters, DrydenStream, DrydenTurbulence, TurbulenceIntensity};
+pub use extension::{AgentReadings, StepState, WorldExtension, extensions_of};
 pub use fencing_scene::FencingScene;
 pub use gust::one_minus_cosine;
 pub use obstacles::{ObstacleConfig, Obstacles, ShapeConfig};

@@ -1,13 +1,17 @@
 //! P3's world as the simulation loop queries it: the target each drone measures, the obstacles
 //! each drone senses within `mu`, and the P3 metrics sampled every control period.
 
+use std::any::Any;
+
 use formation_core::{Actuation, ObstacleReading, TargetReading, Vec3};
 
+use super::extension::{AgentReadings, StepState, WorldExtension};
 use super::{Obstacles, TargetConfig};
 use crate::ConfigError;
 use crate::controllers::TickRecord;
 use crate::metrics::{FencingBounds, FencingMetrics, FencingStep};
 use crate::scenario::{ControllerConfig, PlantConfig, Scenario};
+use crate::summary::Summary;
 
 /// Target, obstacles, readings and metrics of a P3 run.
 #[derive(Clone, Debug)]
@@ -98,5 +102,33 @@ impl FencingScene {
     /// The target.
     pub fn target(&self) -> &TargetConfig {
         &self.target
+    }
+}
+
+/// P3's scene in the simulation: every drone measures the target and senses the obstacles
+/// within `mu` before the ticks; the P3 metrics are sampled after them and summarised.
+impl WorldExtension for FencingScene {
+    fn senses(&self) -> bool {
+        true
+    }
+
+    fn sense(&mut self, t: f64, positions: &[Vec3<f64>], readings: &mut [AgentReadings]) {
+        for (p, r) in positions.iter().zip(readings) {
+            let (target, obstacles) = self.observe(t, p);
+            r.target = target;
+            r.obstacles.extend_from_slice(obstacles);
+        }
+    }
+
+    fn sample(&mut self, step: &StepState<'_>) {
+        FencingScene::sample(self, step.time, step.positions, step.velocities, step.ticks, step.inputs);
+    }
+
+    fn summarise(&self, scenario: &Scenario, summary: Summary) -> Summary {
+        summary.with_fencing(scenario, self.metrics())
+    }
+
+    fn as_any(&self) -> &dyn Any {
+        self
     }
 }
