@@ -2,21 +2,22 @@
 //! network carries the broadcasts, and the plant is integrated with the inputs held.
 
 use std::path::PathBuf;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
-use formation_core::{Actuation, Message, Observation, OwnState, Received, SensedNeighbour, Vec3};
+use formation_core::{Actuation, Message, OwnState, Received, SensedNeighbour, Vec3};
 
 use crate::controllers::{AgentController, TickRecord};
 use crate::integrate::{DormandPrince, Integrator, IntegratorKind, Rk4};
 use crate::metrics::run_metrics::AgentSample;
 use crate::metrics::{ClosestPair, FormationSample, RunMetrics};
 use crate::network::Network;
+use crate::payload_watch::PayloadWatch;
 use crate::plant::{AnyPlant, Plant};
 use crate::record::{AgentFrame, Frame, MetricsFrame, RecordMeta, Recorder};
 use crate::scenario::Scenario;
 use crate::spatial::{CellGrid, sense_within};
 use crate::summary::Summary;
-use crate::world::Disturbances;
+use crate::world::{AgentReadings, Disturbances, FencingScene, StepState, WorldExtension, extensions_of};
 use crate::{ConfigError, SimError};
 
 mod agent_ticks;
@@ -64,16 +65,18 @@ pub struct Simulation {
     controller_ticks: u64,
     /// the step whose broadcast is done (an observation taken before `step` sends it early)
     broadcast_step: Option<u64>,
-    /// P3: target, obstacles and fencing metrics
-    fencing: Option<crate::world::FencingScene>,
+    /// what the scenario adds to the world (target and obstacles, a load), in call order
+    extensions: Vec<Box<dyn WorldExtension>>,
+    /// per drone, what it senses of the extensions at this step (empty when none senses)
+    readings: Vec<AgentReadings>,
+    /// the per-drone phases of a step run across all cores; see [`Simulation::use_parallel_step`]
+    parallel: bool,
     /// cell grid over the positions for range-limited sensing (large swarms, finite range)
     grid: CellGrid,
     /// sense through `grid` (same neighbours as all pairs); see [`Simulation::use_spatial_index`]
     use_index: bool,
     /// scratch of the grid queries
     near: Vec<u32>,
-    /// P2: the load and its cables, when the plant carries one
-    payload: Option<crate::payload_watch::PayloadWatch>,
     /// per drone, its nearest sensed drone of larger index (parallel step)
     nearest: Vec<(f64, u32)>,
     /// the step whose ticks filled `nearest`
@@ -123,8 +126,8 @@ impl Simulation {
             IntegratorKind::Dopri5 => Integrator::Dopri5(DormandPrince::new(x.len(), settings.rtol, settings.atol)),
         };
         let dt = settings.control_period;
-        let fencing = crate::world::FencingScene::new(&scenario)?;
-        let payload = crate::payload_watch::PayloadWatch::new(&scenario);
+        let extensions = extensions_of(&scenario)?;
+        let senses = extensions.iter().any(|e| e.senses());
         Ok(Self {
             steps: settings.steps(),
             record_every: settings.record_every(),
@@ -162,11 +165,12 @@ impl Simulation {
             controller_time: Duration::ZERO,
             controller_ticks: 0,
             broadcast_step: None,
-            fencing,
+            extensions,
+            readings: if senses { vec![AgentReadings::default(); n] } else { Vec::new() },
+            parallel: n >= agent_ticks::PARALLEL_MIN_AGENTS,
             grid: CellGrid::new(),
             use_index: n >= agent_ticks::SPATIAL_INDEX_MIN_AGENTS,
             near: Vec::new(),
-            payload,
             nearest: vec![swarm_phases::NO_NEAREST; n],
             nearest_step: None,
             sampled_step: None,
@@ -213,14 +217,20 @@ impl Simulation {
         &self.metrics
     }
 
+    /// The world extension of type `T` (e.g. [`FencingScene`], [`PayloadWatch`]), when the
+    /// scenario has one.
+    pub fn extension<T: WorldExtension + 'static>(&self) -> Option<&T> {
+        self.extensions.iter().find_map(|e| e.as_any().downcast_ref::<T>())
+    }
+
     /// P2: the load and its cables watched so far, when the plant carries a load.
-    pub fn payload(&self) -> Option<&crate::payload_watch::PayloadWatch> {
-        self.payload.as_ref()
+    pub fn payload(&self) -> Option<&PayloadWatch> {
+        self.extension()
     }
 
     /// P3: the target, obstacles and fencing metrics, when the scenario has a `[target]`.
-    pub fn fencing(&self) -> Option<&crate::world::FencingScene> {
-        self.fencing.as_ref()
+    pub fn fencing(&self) -> Option<&FencingScene> {
+        self.extension()
     }
 
     /// Wall-clock time spent inside the timed controller ticks, and the number of ticks
@@ -267,6 +277,13 @@ impl Simulation {
         self.broadcast_step = None;
     }
 
+    /// Whether the per-drone phases of a step (reading the states, the ticks, the metrics
+    /// samples) run across all cores (on by default from 256 drones) or in order; both give
+    /// the same results. For checks and benchmarks.
+    pub fn use_parallel_step(&mut self, on: bool) {
+        self.parallel = on;
+    }
+
     /// Advances one control period.
     pub fn step(&mut self) -> Result<(), SimError> {
         self.step_with(None)
@@ -287,49 +304,44 @@ impl Simulation {
             }
         }
         self.broadcast(t);
-        // the parallel path hands no target or obstacles over: scenes with them stay sequential
-        if commands.is_none() && self.fencing.is_none() && n >= agent_ticks::PARALLEL_MIN_AGENTS {
-            self.tick_all_parallel(t);
-            return self.finish_step(t);
-        }
-        for i in 0..n {
-            self.estimates[i] = self.controllers[i].disturbance_estimate();
-            if let Some(c) = commands {
-                // the controller's own input limits (P0: F_max), then the same plant
-                let (bounded, saturated) = self.controllers[i].bound_external(&self.own[i], c[i]);
-                let tick = &mut self.ticks[i];
-                tick.actuation = Some(bounded);
-                tick.flags = Default::default();
-                tick.flags.saturated = saturated;
-                tick.effort = bounded.as_vec3().norm();
-                tick.terms.iter_mut().for_each(|v| *v = [0.0; 3]);
-                self.inputs[i] = bounded;
-                continue;
-            }
-            self.network.receive(t, i, &mut self.received);
-            self.sense_neighbours(i);
-            let (target, obstacles) = match self.fencing.as_mut() {
-                Some(f) => f.observe(t, &self.own[i].position),
-                None => (None, &[][..]),
-            };
-            let observation = Observation {
-                time: t,
-                own: self.own[i],
-                received: &self.received,
-                sensed: &self.sensed,
-                obstacles,
-                target,
-                leader: self.scenario.leader.as_ref().filter(|l| l.is_pinned(i)).map(|l| l.at(t)),
-            };
-            let started = Instant::now();
-            self.controllers[i].tick(&observation, self.dt, &mut self.ticks[i]);
-            self.controller_time += started.elapsed();
-            self.controller_ticks += 1;
-            if let Some(a) = self.ticks[i].actuation {
-                self.inputs[i] = a;
+        match commands {
+            Some(c) => self.apply_commands(c),
+            None => {
+                self.sense_world(t);
+                self.tick_all(t);
             }
         }
         self.finish_step(t)
+    }
+
+    /// Outside `commands` in place of the controllers' outputs, through their input limits.
+    fn apply_commands(&mut self, commands: &[Actuation<f64>]) {
+        for (i, c) in commands.iter().enumerate() {
+            self.estimates[i] = self.controllers[i].disturbance_estimate();
+            // the controller's own input limits (P0: F_max), then the same plant
+            let (bounded, saturated) = self.controllers[i].bound_external(&self.own[i], *c);
+            let tick = &mut self.ticks[i];
+            tick.actuation = Some(bounded);
+            tick.flags = Default::default();
+            tick.flags.saturated = saturated;
+            tick.effort = bounded.as_vec3().norm();
+            tick.terms.iter_mut().for_each(|v| *v = [0.0; 3]);
+            self.inputs[i] = bounded;
+        }
+    }
+
+    /// What every drone senses of the world extensions at `t`, before any tick.
+    fn sense_world(&mut self, t: f64) {
+        if self.readings.is_empty() {
+            return;
+        }
+        for r in &mut self.readings {
+            r.target = None;
+            r.obstacles.clear();
+        }
+        for e in &mut self.extensions {
+            e.sense(t, &self.positions, &mut self.readings);
+        }
     }
 
     /// Reads every drone's state and broadcasts its message at `t`, once per step.
@@ -338,22 +350,7 @@ impl Simulation {
             return;
         }
         self.broadcast_step = Some(self.step);
-        let n = self.controllers.len();
-        // large swarms read every drone in parallel and leave no drone to the loop
-        let sequential = if n >= agent_ticks::PARALLEL_MIN_AGENTS {
-            self.read_states_parallel(t);
-            0
-        } else {
-            n
-        };
-        for i in 0..sequential {
-            self.own[i] = self.plant.own_state(&self.x, i);
-            self.positions[i] = self.own[i].position;
-            self.velocities[i] = self.own[i].velocity;
-            let mut m = Message::new(i as u16, t, self.own[i].position, self.own[i].velocity);
-            m.shared = self.controllers[i].shared(&self.own[i]);
-            self.messages[i] = m;
-        }
+        self.read_states(t);
         self.network.broadcast(t, &self.messages);
         self.world.advance_to(t);
         if self.sensing_index().is_some() {
@@ -407,14 +404,7 @@ impl Simulation {
             self.time(),
         );
         summary.safety = crate::safety::SafetySummary::of(self.controllers.iter().filter_map(|c| c.safety()));
-        let summary = match self.fencing.as_ref() {
-            Some(f) => summary.with_fencing(&self.scenario, f.metrics()),
-            None => summary,
-        };
-        Ok(match self.payload.as_ref() {
-            Some(p) => summary.with_payload(&self.scenario, p.summary()),
-            None => summary,
-        })
+        Ok(self.extensions.iter().fold(summary, |s, e| e.summarise(&self.scenario, s)))
     }
 
     /// What each drone's safety filter did so far (empty without `[safety]`).
@@ -428,57 +418,58 @@ impl Simulation {
         sense_within(grid, &self.positions, &self.velocities, i, self.sensing_range, &mut self.sensed, &mut self.near);
     }
 
+    /// The metrics of the step that started at `t`, after every drone's tick.
     fn sample_metrics(&mut self, t: f64) {
-        let n = self.controllers.len();
-        // large swarms sample every drone in parallel and leave no drone to the loop
-        let sequential = if n >= agent_ticks::PARALLEL_MIN_AGENTS {
-            // the parallel control step already sampled every drone after its tick
-            if self.sampled_step != Some(self.step) {
-                self.sample_agents_parallel(t);
-            }
-            0
-        } else {
-            self.samples.clear();
-            n
-        };
-        for i in 0..sequential {
-            self.truths[i] = self.plant.unknown_force(t, &self.x, i, &self.inputs[i], &self.world);
-            let (position, velocity) = (self.positions[i], self.velocities[i]);
-            self.samples.push(AgentSample::of(position, velocity, &self.ticks[i], self.estimates[i], self.truths[i]));
+        // the ticks sample every drone after its tick; outside commands leave it to here
+        if self.sampled_step != Some(self.step) {
+            self.sample_agents(t);
         }
-        let sensed = if self.nearest_step == Some(self.step) { self.closest_sensed_pair() } else { None };
+        // large swarms (no per-pair table in the metrics) take the closest pair from sensing
+        let large = self.controllers.len() >= agent_ticks::PARALLEL_MIN_AGENTS;
+        let sensed = if large && self.nearest_step == Some(self.step) { self.closest_sensed_pair() } else { None };
         self.last_closest = match sensed {
             Some(c) => self.metrics.sample_with_closest(t, &self.samples, &self.velocities, Some(c)),
             None => self.metrics.sample(t, &self.samples, &self.positions, &self.velocities),
         };
-        if let Some(f) = self.fencing.as_mut() {
-            f.sample(t, &self.positions, &self.velocities, &self.ticks, &self.inputs);
+        self.sample_formation(t);
+        let step = StepState {
+            time: t,
+            plant: &self.plant,
+            x: &self.x,
+            inputs: &self.inputs,
+            world: &self.world,
+            positions: &self.positions,
+            velocities: &self.velocities,
+            ticks: &self.ticks,
+        };
+        for e in &mut self.extensions {
+            e.sample(&step);
         }
-        if let Some(leader) = self.scenario.leader.as_ref() {
-            let l = leader.at(t);
-            let v_l = formation_core::model::velocity_of(l.speed, l.heading, l.path_angle);
-            self.formation_samples.clear();
-            for i in 0..self.controllers.len() {
-                let tick = &self.ticks[i];
-                let term = |name: &str| tick.names.iter().position(|n| *n == name).map(|k| tick.terms[k]);
-                let offset = self.scenario.agents[i].offset();
-                self.formation_samples.push(FormationSample {
-                    position_error: (self.positions[i] - l.position - offset).norm(),
-                    velocity_error: (self.velocities[i] - v_l).norm(),
-                    sliding: term("sliding_variable").map(|s| Vec3::from(s).norm()),
-                    hamiltonian: term("hamiltonian").map(|h| h[0]),
-                    command: match self.inputs[i] {
-                        Actuation::SpeedHeadingPath(u) => Some(u),
-                        _ => None,
-                    },
-                    limits: self.plant.limit_activity(t, &self.x, i, &self.inputs[i], &self.world),
-                });
-            }
-            self.metrics.sample_formation(t, &self.formation_samples);
+    }
+
+    /// The formation errors against the leader at `t`, when the scenario has one.
+    fn sample_formation(&mut self, t: f64) {
+        let Some(leader) = self.scenario.leader.as_ref() else { return };
+        let l = leader.at(t);
+        let v_l = formation_core::model::velocity_of(l.speed, l.heading, l.path_angle);
+        self.formation_samples.clear();
+        for i in 0..self.controllers.len() {
+            let tick = &self.ticks[i];
+            let term = |name: &str| tick.names.iter().position(|n| *n == name).map(|k| tick.terms[k]);
+            let offset = self.scenario.agents[i].offset();
+            self.formation_samples.push(FormationSample {
+                position_error: (self.positions[i] - l.position - offset).norm(),
+                velocity_error: (self.velocities[i] - v_l).norm(),
+                sliding: term("sliding_variable").map(|s| Vec3::from(s).norm()),
+                hamiltonian: term("hamiltonian").map(|h| h[0]),
+                command: match self.inputs[i] {
+                    Actuation::SpeedHeadingPath(u) => Some(u),
+                    _ => None,
+                },
+                limits: self.plant.limit_activity(t, &self.x, i, &self.inputs[i], &self.world),
+            });
         }
-        if let Some(w) = self.payload.as_mut() {
-            w.sample(t, &self.plant, &self.x, &self.inputs, &self.world, &self.positions, &self.ticks);
-        }
+        self.metrics.sample_formation(t, &self.formation_samples);
     }
 
     fn record_frame(&mut self, t: f64) -> Result<(), SimError> {
@@ -530,8 +521,8 @@ impl Simulation {
         };
         if let Some(r) = self.recorder.as_mut() {
             r.write(&Frame { time: t, agents, metrics })?;
-            if let Some(p) = self.payload.as_ref().and_then(|w| w.frame(t)) {
-                r.write_payload(&p)?;
+            for e in &self.extensions {
+                e.record(t, r)?;
             }
         }
         Ok(())
