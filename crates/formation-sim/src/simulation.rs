@@ -534,8 +534,50 @@ mod tests {
     use super::*;
 
     fn p0() -> Scenario {
-        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/p0_collision_free_formation.toml");
-        Scenario::from_file(path).expect("the shipped P0 scenario loads")
+        shipped("p0_collision_free_formation")
+    }
+
+    fn shipped(name: &str) -> Scenario {
+        let path = format!("{}/../../scenarios/{name}.toml", env!("CARGO_MANIFEST_DIR"));
+        Scenario::from_file(&path).unwrap_or_else(|e| panic!("the shipped {name} loads: {e}"))
+    }
+
+    /// Runs `scenario` cut to `duration` [s] on the parallel or the sequential path: the
+    /// state after every step, bit for bit, whether any drone sensed an obstacle, and the
+    /// summary.
+    fn run_on_path(mut scenario: Scenario, duration: f64, parallel: bool) -> (Vec<Vec<u64>>, bool, String) {
+        scenario.simulation.duration = duration;
+        let mut sim = Simulation::new(scenario, "test", RunOptions::default()).expect("builds");
+        sim.use_parallel_step(parallel);
+        let (mut states, mut sensed_obstacle) = (Vec::new(), false);
+        while !sim.is_finished() {
+            sim.step().expect("steps");
+            states.push(sim.state().iter().map(|x| x.to_bits()).collect());
+            sensed_obstacle |= sim.readings.iter().any(|r| !r.obstacles.is_empty());
+        }
+        (states, sensed_obstacle, sim.finish().expect("finishes").to_json())
+    }
+
+    #[test]
+    fn world_extensions_step_the_same_on_the_parallel_path() {
+        // P3 (target and obstacles sensed before the ticks), with and without the safety
+        // filter (whose scenario has no obstacles), and P2 (the load watched after the ticks)
+        for (name, duration, obstacles, key) in [
+            ("p3_fencing_manoeuvring_target", 20.0, true, "\"fencing\""),
+            ("safety_p3_manoeuvring_target", 10.0, false, "\"fencing\""),
+            ("p2_slung_load_transport", 2.0, false, "\"payload\""),
+        ] {
+            let (states, sensed, summary) = run_on_path(shipped(name), duration, false);
+            let (par_states, par_sensed, par_summary) = run_on_path(shipped(name), duration, true);
+            assert_eq!(sensed, obstacles, "{name}: obstacles sensed");
+            assert_eq!(par_sensed, sensed, "{name}");
+            for (k, (a, b)) in states.iter().zip(&par_states).enumerate() {
+                assert_eq!(a, b, "{name}: state after step {k}");
+            }
+            assert_eq!(states.len(), par_states.len(), "{name}");
+            assert_eq!(summary, par_summary, "{name}: summary");
+            assert!(summary.contains(key), "{name}: the summary has the extension's part");
+        }
     }
 
     #[test]
