@@ -33,9 +33,9 @@ pub(super) const PARALLEL_MIN_AGENTS: usize = 256;
 const AGENTS_PER_TASK: usize = 64;
 
 /// The parallel step times one tick in this many (drone `i` at step `k` when
-/// `(i + k) % TIMED_ONE_IN == 0`, so every drone is timed in turn): two clock reads per tick
-/// are a visible part of a large swarm's step, and the mean tick time only needs a sample.
-/// The sequential step times every tick.
+/// `(i + k) % TIMED_ONE_IN == 0`, so every drone is timed in turn): the two clock reads of a
+/// timed tick were 3.4 % of a 10,000-drone step's wall time (`perf record`, docs/scale.md),
+/// and the mean tick time only needs a sample. The sequential step times every tick.
 const TIMED_ONE_IN: usize = 16;
 
 /// One thread's reusable buffers.
@@ -114,39 +114,39 @@ struct AgentColumns<'a> {
     samples: &'a mut [AgentSample],
 }
 
+/// One drone's slots as the zipped columns hand them out.
+type Zipped<'a> = (
+    (
+        (
+            (
+                ((&'a mut Box<dyn AgentController>, &'a mut TickRecord), &'a mut Actuation<f64>),
+                &'a mut Option<Vec3<f64>>,
+            ),
+            &'a mut (f64, u32),
+        ),
+        &'a mut Vec3<f64>,
+    ),
+    &'a mut AgentSample,
+);
+
+/// The zipped slots of one drone, named.
+fn slots_of(((((((controller, tick), input), estimate), nearest), truth), sample): Zipped<'_>) -> AgentSlots<'_> {
+    AgentSlots { controller, tick, input, estimate, nearest, truth, sample }
+}
+
 impl<'a> AgentColumns<'a> {
     /// Drone by drone, in order.
     fn slots(self) -> impl Iterator<Item = AgentSlots<'a>> {
         let c = self.controllers.iter_mut().zip(self.ticks.iter_mut()).zip(self.inputs.iter_mut());
         let c = c.zip(self.estimates.iter_mut()).zip(self.nearest.iter_mut());
-        c.zip(self.truths.iter_mut()).zip(self.samples.iter_mut()).map(
-            |((((((controller, tick), input), estimate), nearest), truth), sample)| AgentSlots {
-                controller,
-                tick,
-                input,
-                estimate,
-                nearest,
-                truth,
-                sample,
-            },
-        )
+        c.zip(self.truths.iter_mut()).zip(self.samples.iter_mut()).map(slots_of)
     }
 
     /// Drone by drone, across the rayon pool.
     fn par_slots(self) -> impl IndexedParallelIterator<Item = AgentSlots<'a>> {
         let c = self.controllers.par_iter_mut().zip(self.ticks.par_iter_mut()).zip(self.inputs.par_iter_mut());
         let c = c.zip(self.estimates.par_iter_mut()).zip(self.nearest.par_iter_mut());
-        c.zip(self.truths.par_iter_mut()).zip(self.samples.par_iter_mut()).map(
-            |((((((controller, tick), input), estimate), nearest), truth), sample)| AgentSlots {
-                controller,
-                tick,
-                input,
-                estimate,
-                nearest,
-                truth,
-                sample,
-            },
-        )
+        c.zip(self.truths.par_iter_mut()).zip(self.samples.par_iter_mut()).map(slots_of)
     }
 }
 
