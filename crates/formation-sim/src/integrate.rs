@@ -4,22 +4,12 @@ pub mod dormand_prince;
 pub mod rk4;
 
 use formation_core::Actuation;
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 
 use crate::plant::{Environment, Plant};
+pub use crate::scenario::integrator_kind::IntegratorKind;
 pub use dormand_prince::DormandPrince;
 pub use rk4::Rk4;
-
-/// Which integrator advances the plant (the scenario's `[simulation] integrator`).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "snake_case")]
-pub enum IntegratorKind {
-    /// classic fixed-step Runge-Kutta 4 with `physics_substeps` steps per control period
-    #[default]
-    Rk4,
-    /// adaptive Dormand-Prince 5(4) with `rtol`/`atol`: for stiff barrier encounters
-    Dopri5,
-}
 
 /// An integration that could not complete.
 #[derive(Clone, Debug, PartialEq)]

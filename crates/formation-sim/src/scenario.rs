@@ -5,6 +5,7 @@ pub mod agents;
 pub mod controller_config;
 pub mod document;
 pub mod grid_swarm;
+pub mod integrator_kind;
 pub mod leader;
 pub mod load;
 pub mod locate;

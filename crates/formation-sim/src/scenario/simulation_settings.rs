@@ -2,8 +2,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::integrator_kind::IntegratorKind;
 use crate::ConfigError;
-use crate::integrate::IntegratorKind;
 
 /// How long and how finely to simulate.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
