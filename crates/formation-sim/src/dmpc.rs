@@ -19,35 +19,10 @@ use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
 use formation_core::control::{KinematicFormationBase, KinematicFormationCommand};
 use formation_core::model::{KinematicLimits, path_frame};
-use formation_core::observer::LeaderEstimatorParams;
 use formation_core::safety::{AccelerationFilter, FilteredTick, Unfiltered};
 use formation_core::{Actuation, Controller, Observation, OwnState, ParamError, SHARED_LEN, TermSink, TickFlags, Vec3};
-use serde::{Deserialize, Serialize};
 
-/// DMPC horizon, weights and estimator (P1 gives none of them: ours, docs/papers.md (P1)).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct DmpcConfig {
-    /// leader consensus estimator
-    pub estimator: LeaderEstimatorParams<f64>,
-    /// prediction horizon `N` [steps], >= 1
-    pub horizon: usize,
-    /// prediction step `h` (inputs held over it) [s]
-    pub step: f64,
-    /// position-error weight `q_p` [1/m^2]
-    pub position_weight: f64,
-    /// velocity-error weight `q_v` [s^2/m^2]
-    pub velocity_weight: f64,
-    /// input weight `r` [s^4/m^2]
-    pub input_weight: f64,
-    /// multiplier of the last stage's error weights [-]
-    #[serde(default = "ten")]
-    pub terminal_weight: f64,
-}
-
-fn ten() -> f64 {
-    10.0
-}
+pub use crate::scenario::dmpc_config::DmpcConfig;
 
 /// The DMPC controller of one drone.
 pub struct Dmpc {
@@ -257,6 +232,7 @@ mod tests {
     use super::*;
     use formation_core::LeaderReading;
     use formation_core::model::velocity_of;
+    use formation_core::observer::LeaderEstimatorParams;
 
     fn config() -> DmpcConfig {
         DmpcConfig {

@@ -3,6 +3,7 @@
 
 pub mod agents;
 pub mod controller_config;
+pub mod dmpc_config;
 pub mod document;
 pub mod grid_swarm;
 pub mod integrator_kind;

@@ -7,6 +7,8 @@ use formation_core::potential::BarrierParams;
 use formation_core::saturation::{AntiWindupParams, BoundaryLayer};
 use serde::{Deserialize, Serialize};
 
+use super::dmpc_config::DmpcConfig;
+
 /// The controller, as `[controller.collision_free_formation]` (more kinds come with P1 to P4).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case", deny_unknown_fields)]
@@ -24,7 +26,7 @@ pub enum ControllerConfig {
     /// P1 Table 3 baseline: improved sliding-mode control (ISMC)
     ImprovedSmc(ImprovedSmcConfig),
     /// P1 Table 3 baseline: distributed MPC, one clarabel QP per drone and control period
-    Dmpc(crate::dmpc::DmpcConfig),
+    Dmpc(DmpcConfig),
     /// P2: IPPC + integral backstepping SMC + EDO for the slung-load team (and its Table 4 baselines)
     SlungLoadTransport(super::slung_load_control_config::SlungLoadTransportConfig),
     /// P3: cooperative target fencing with collision, obstacle avoidance and connectivity (eq. (22))
