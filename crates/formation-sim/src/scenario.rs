@@ -14,6 +14,7 @@ pub mod p3_config;
 pub mod plant_config;
 pub mod quadrotor_config;
 pub mod quadrotor_control_config;
+pub mod safety_config;
 pub mod sensing;
 pub mod simulation_settings;
 pub mod slung_load_config;

@@ -2,6 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::safety_config::SafetyConfig;
 use super::{AgentConfig, ControllerConfig, LeaderConfig, PlantConfig, SensingConfig, SimulationSettings};
 use crate::claims::ClaimConfig;
 use crate::compare::CompareConfig;
@@ -53,5 +54,5 @@ pub struct Scenario {
     pub obstacles: Vec<crate::world::ObstacleConfig>,
     /// the CBF safety filter around every drone's controller (docs/safety.md)
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub safety: Option<crate::safety::SafetyConfig>,
+    pub safety: Option<SafetyConfig>,
 }
