@@ -2,6 +2,7 @@
 //! a run starts. Unknown keys are refused; every error names the file, key, line and column.
 
 pub mod agents;
+pub mod claim_config;
 pub mod controller_config;
 pub mod dmpc_config;
 pub mod document;

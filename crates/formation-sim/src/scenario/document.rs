@@ -2,9 +2,9 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::claim_config::ClaimConfig;
 use super::safety_config::SafetyConfig;
 use super::{AgentConfig, ControllerConfig, LeaderConfig, PlantConfig, SensingConfig, SimulationSettings};
-use crate::claims::ClaimConfig;
 use crate::compare::CompareConfig;
 use crate::network::NetworkConfig;
 use crate::world::DisturbanceConfig;
