@@ -3,6 +3,7 @@
 
 pub mod agents;
 pub mod claim_config;
+pub mod compare_config;
 pub mod controller_config;
 pub mod dmpc_config;
 pub mod document;

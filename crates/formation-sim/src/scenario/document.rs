@@ -3,9 +3,9 @@
 use serde::{Deserialize, Serialize};
 
 use super::claim_config::ClaimConfig;
+use super::compare_config::CompareConfig;
 use super::safety_config::SafetyConfig;
 use super::{AgentConfig, ControllerConfig, LeaderConfig, PlantConfig, SensingConfig, SimulationSettings};
-use crate::compare::CompareConfig;
 use crate::network::NetworkConfig;
 use crate::world::DisturbanceConfig;
 
