@@ -4,9 +4,9 @@ use serde::{Deserialize, Serialize};
 
 use super::claim_config::ClaimConfig;
 use super::compare_config::CompareConfig;
+use super::network_config::NetworkConfig;
 use super::safety_config::SafetyConfig;
 use super::{AgentConfig, ControllerConfig, LeaderConfig, PlantConfig, SensingConfig, SimulationSettings};
-use crate::network::NetworkConfig;
 use crate::world::DisturbanceConfig;
 
 /// A scenario: what to simulate, with what, and which claims to check.
