@@ -1,19 +1,23 @@
 //! Scenarios: the TOML files a user writes, deserialised, defaulted and validated before
 //! a run starts. Unknown keys are refused; every error names the file, key, line and column.
 
+pub mod agent_selector;
 pub mod agents;
 pub mod claim_config;
 pub mod compare_config;
 pub mod controller_config;
 pub mod delay_profile;
+pub mod disturbance_config;
 pub mod dmpc_config;
 pub mod document;
+pub mod dryden_config;
 pub mod grid_swarm;
 pub mod integrator_kind;
 pub mod leader;
 pub mod load;
 pub mod locate;
 pub mod network_config;
+pub mod obstacle_config;
 pub mod p3_config;
 pub mod plant_config;
 pub mod quadrotor_config;
@@ -23,8 +27,10 @@ pub mod sensing;
 pub mod simulation_settings;
 pub mod slung_load_config;
 pub mod slung_load_control_config;
+pub mod target_config;
 pub mod topology_config;
 pub mod validate;
+pub mod vector_profile;
 
 pub use agents::AgentConfig;
 pub use controller_config::{CollisionFreeFormationConfig, ControllerConfig, OnboardModelChoice};

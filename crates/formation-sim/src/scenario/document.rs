@@ -4,10 +4,12 @@ use serde::{Deserialize, Serialize};
 
 use super::claim_config::ClaimConfig;
 use super::compare_config::CompareConfig;
+use super::disturbance_config::DisturbanceConfig;
 use super::network_config::NetworkConfig;
+use super::obstacle_config::ObstacleConfig;
 use super::safety_config::SafetyConfig;
+use super::target_config::TargetConfig;
 use super::{AgentConfig, ControllerConfig, LeaderConfig, PlantConfig, SensingConfig, SimulationSettings};
-use crate::world::DisturbanceConfig;
 
 /// A scenario: what to simulate, with what, and which claims to check.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -48,10 +50,10 @@ pub struct Scenario {
     pub compare: Option<CompareConfig>,
     /// P3: the uncooperative target the swarm fences
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub target: Option<crate::world::TargetConfig>,
+    pub target: Option<TargetConfig>,
     /// P3: convex obstacles (`[[obstacles]]`)
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub obstacles: Vec<crate::world::ObstacleConfig>,
+    pub obstacles: Vec<ObstacleConfig>,
     /// the CBF safety filter around every drone's controller (docs/safety.md)
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub safety: Option<SafetyConfig>,

@@ -2,6 +2,7 @@
 
 use formation_core::Vec3;
 
+use super::disturbance_config::WindConfig;
 use super::{PlantConfig, Scenario};
 use crate::ConfigError;
 use crate::controllers::build_controller;
@@ -173,6 +174,6 @@ fn check_strong_connectivity(s: &Scenario) -> Result<(), ConfigError> {
 }
 
 /// True when the wind section asks for no wind at all.
-fn is_calm(wind: &crate::world::WindConfig) -> bool {
+fn is_calm(wind: &WindConfig) -> bool {
     wind.mean == [0.0; 3] && wind.gusts.is_empty() && wind.turbulence.is_none()
 }

@@ -1,78 +1,13 @@
-//! The scenario's `[disturbance]` section and the runtime that evaluates it: explicit force
+//! The runtime that evaluates the scenario's `[disturbance]` section: explicit force
 //! disturbances `d_i` (P0, P1) and the wind at each drone (mean + gusts + Dryden turbulence).
 
 use nalgebra::Vector3;
-use serde::{Deserialize, Serialize};
 
 use super::agent_selector::AgentSelector;
-use super::dryden::{DrydenConfig, DrydenTurbulence};
-use super::profile::{VectorProfile, finite3};
+use super::dryden::DrydenTurbulence;
+use super::profile::VectorProfile;
 use crate::ConfigError;
-
-/// The scenario's `[disturbance]` section; the default is no disturbance at all.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct DisturbanceConfig {
-    /// explicit force disturbances `d_i` [N], summed (`[[disturbance.forces]]`)
-    #[serde(default)]
-    pub forces: Vec<ForceDisturbance>,
-    /// the wind at the drones [m/s] (`[disturbance.wind]`)
-    #[serde(default)]
-    pub wind: WindConfig,
-}
-
-/// One explicit force disturbance [N] in the inertial frame (P0's `d_i`, P1's `d_i`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ForceDisturbance {
-    /// the agents it acts on: `"all"` (default) or a list of indices, `[0, 3]`
-    #[serde(default)]
-    pub agents: AgentSelector,
-    /// the force [N] as a function of time
-    pub profile: VectorProfile,
-}
-
-/// The wind [m/s] in the inertial frame: `mean + sum(gusts(t)) + turbulence`.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct WindConfig {
-    /// constant wind [m/s] (x east, y north, z up), the same for every agent
-    #[serde(default)]
-    pub mean: [f64; 3],
-    /// gusts [m/s], summed, the same for every agent: any [`VectorProfile`]
-    #[serde(default)]
-    pub gusts: Vec<VectorProfile>,
-    /// Dryden turbulence, independent per agent (`[disturbance.wind.turbulence]`)
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub turbulence: Option<DrydenConfig>,
-}
-
-impl DisturbanceConfig {
-    /// Checks the section for `n_agents` agents; error paths are relative to it
-    /// (`forces[1].agents[0]`, `forces[0].profile.duration`, `wind.turbulence.altitude`).
-    pub fn validate(&self, n_agents: usize) -> Result<(), ConfigError> {
-        for (i, force) in self.forces.iter().enumerate() {
-            let at = format!("forces[{i}]");
-            force.agents.validate(n_agents).map_err(|e| e.within("agents").within(&at))?;
-            force.profile.validate().map_err(|e| e.within("profile").within(&at))?;
-        }
-        self.wind.validate().map_err(|e| e.within("wind"))
-    }
-}
-
-impl WindConfig {
-    /// Checks the wind; error paths are relative to it (`mean[2]`, `gusts[0].duration`).
-    pub fn validate(&self) -> Result<(), ConfigError> {
-        finite3("mean", &self.mean)?;
-        for (j, gust) in self.gusts.iter().enumerate() {
-            gust.validate().map_err(|e| e.within(&format!("gusts[{j}]")))?;
-        }
-        match &self.turbulence {
-            Some(turbulence) => turbulence.validate().map_err(|e| e.within("turbulence")),
-            None => Ok(()),
-        }
-    }
-}
+pub use crate::scenario::disturbance_config::{DisturbanceConfig, ForceDisturbance, WindConfig};
 
 /// The disturbances of a run, ready to evaluate: per agent, the force `d_i(t)` [N] and
 /// the wind [m/s], both in the inertial frame, deterministic for the seed.
@@ -214,8 +149,9 @@ impl Disturbances {
 #[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
-    use crate::world::dryden::TurbulenceIntensity;
+    use crate::world::dryden::{DrydenConfig, TurbulenceIntensity};
     use core::f64::consts::FRAC_PI_2;
+    use serde::Deserialize;
 
     /// The example `[disturbance]` section of the documentation.
     const EXAMPLE: &str = r#"

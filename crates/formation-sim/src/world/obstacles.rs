@@ -3,61 +3,12 @@
 //! and the rest of the simulator and the core only see `ObstacleReading`s (distance from the
 //! drone's centre to the surface, unit normal from the obstacle towards the drone).
 
+use crate::ConfigError;
+pub use crate::scenario::obstacle_config::{ObstacleConfig, ShapeConfig};
 use formation_core::{ObstacleReading, Vec3};
 use parry3d_f64::math::{Pose, Vector};
 use parry3d_f64::query::PointQuery;
 use parry3d_f64::shape::{Ball, Capsule, ConvexPolyhedron, Cuboid, Cylinder};
-use serde::{Deserialize, Serialize};
-
-use crate::ConfigError;
-
-/// The shape of one obstacle, in its own frame (cylinder and capsule axes along local z).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
-pub enum ShapeConfig {
-    /// a sphere (the paper's case)
-    Ball {
-        /// radius `r_o` [m]
-        radius: f64,
-    },
-    /// a box
-    Cuboid {
-        /// half extents along the local axes [m]
-        half_extents: [f64; 3],
-    },
-    /// a cylinder along local z
-    Cylinder {
-        /// half height [m]
-        half_height: f64,
-        /// radius [m]
-        radius: f64,
-    },
-    /// a capsule along local z
-    Capsule {
-        /// half height of the segment [m]
-        half_height: f64,
-        /// radius [m]
-        radius: f64,
-    },
-    /// the convex hull of points (at least 4, not coplanar)
-    ConvexMesh {
-        /// vertices in the local frame [m]
-        points: Vec<[f64; 3]>,
-    },
-}
-
-/// One `[[obstacles]]` entry.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ObstacleConfig {
-    /// centre of the local frame [m]
-    pub center: [f64; 3],
-    /// rotation of the local frame as an axis-angle vector [rad]
-    #[serde(default)]
-    pub rotation: [f64; 3],
-    /// the shape
-    pub shape: ShapeConfig,
-}
 
 #[derive(Clone, Debug)]
 enum Shape {

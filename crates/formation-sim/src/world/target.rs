@@ -3,28 +3,8 @@
 //! phase `[0, pi/2, 0]`) or a constant velocity (scenario 1), in closed form.
 
 use formation_core::Vec3;
-use serde::{Deserialize, Serialize};
 
-use crate::ConfigError;
-
-/// The `[target]` section.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct TargetConfig {
-    /// initial position [m]
-    pub position: [f64; 3],
-    /// initial velocity [m/s]
-    pub velocity: [f64; 3],
-    /// amplitude of each axis's acceleration `A` [m/s^2] (zero: constant velocity)
-    #[serde(default)]
-    pub amplitude: [f64; 3],
-    /// angular frequency of each axis `w` [rad/s] (zero: constant acceleration `A sin(phase)`)
-    #[serde(default)]
-    pub angular_frequency: [f64; 3],
-    /// phase of each axis [rad]
-    #[serde(default)]
-    pub phase: [f64; 3],
-}
+pub use crate::scenario::target_config::TargetConfig;
 
 /// The target's state at one time.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -38,25 +18,6 @@ pub struct TargetState {
 }
 
 impl TargetConfig {
-    /// Checks that every number is finite; paths relative to `[target]`.
-    pub fn validate(&self) -> Result<(), ConfigError> {
-        for (key, v) in [
-            ("position", self.position),
-            ("velocity", self.velocity),
-            ("amplitude", self.amplitude),
-            ("angular_frequency", self.angular_frequency),
-            ("phase", self.phase),
-        ] {
-            if v.iter().any(|x| !x.is_finite()) {
-                return Err(ConfigError::new(key, "must be finite"));
-            }
-        }
-        if self.angular_frequency.iter().any(|w| *w < 0.0) {
-            return Err(ConfigError::new("angular_frequency", "must not be negative"));
-        }
-        Ok(())
-    }
-
     /// The target's exact state at time `t` [s].
     pub fn at(&self, t: f64) -> TargetState {
         let mut s = TargetState { position: Vec3::zeros(), velocity: Vec3::zeros(), acceleration: Vec3::zeros() };
