@@ -1,5 +1,9 @@
 //! Scenarios: the TOML files a user writes, deserialised, defaulted and validated before
 //! a run starts. Unknown keys are refused; every error names the file, key, line and column.
+//!
+//! Every section's types live here, as data with the checks that look only at themselves;
+//! the runtime modules (`network`, `world`, `safety`, `claims`, `compare`, `dmpc`,
+//! `integrate`) re-export them and add what a run does with them.
 
 pub mod agent_selector;
 pub mod agents;

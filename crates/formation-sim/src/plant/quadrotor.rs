@@ -8,6 +8,7 @@
 use formation_core::{Actuation, OwnState, Vec3};
 
 use super::AgentModel;
+use crate::scenario::{AgentConfig, QuadrotorConfig};
 
 /// One quadrotor.
 #[derive(Clone, Debug, PartialEq)]
@@ -49,6 +50,25 @@ impl Quadrotor {
             }
             // other kinds are refused at validation for this plant
             _ => (0.0, Vec3::zeros()),
+        }
+    }
+}
+
+impl QuadrotorConfig {
+    /// The quadrotor of one agent: its velocity as given, level, yaw along its heading.
+    pub fn quadrotor(&self, a: &AgentConfig) -> Quadrotor {
+        Quadrotor {
+            mass: a.mass,
+            inertia: Vec3::from(self.inertia),
+            arm_length: self.arm_length,
+            max_thrust: self.max_thrust(a.mass),
+            max_yaw_torque: self.max_yaw_torque,
+            gravity: self.gravity,
+            position: a.initial_position(),
+            velocity: a.initial_velocity(),
+            attitude: Vec3::new(0.0, 0.0, a.heading_deg.unwrap_or(0.0).to_radians()),
+            max_speed: self.max_speed,
+            max_tilt: self.max_tilt_deg.to_radians(),
         }
     }
 }

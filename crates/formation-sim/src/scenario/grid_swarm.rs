@@ -6,8 +6,7 @@ use core::fmt::Write as _;
 
 use formation_core::potential::{BarrierParams, BarrierPotential};
 
-use super::Scenario;
-use crate::ScenarioError;
+use super::{Scenario, ScenarioError};
 use crate::rng::Rng;
 
 /// The grid swarm's size and layout.

@@ -1,12 +1,9 @@
 //! The `[plant.quadrotor]` table: the airframe shared by all quadrotors (masses per agent).
 
-use formation_core::Vec3;
 use serde::{Deserialize, Serialize};
 
-use super::AgentConfig;
 use super::simulation_settings::positive;
 use crate::ConfigError;
-use crate::plant::Quadrotor;
 
 /// A quadrotor airframe (P4 Table 3 gives the inertia).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -49,23 +46,6 @@ impl QuadrotorConfig {
     /// The largest thrust of an agent of `mass` [kg] [N].
     pub fn max_thrust(&self, mass: f64) -> f64 {
         self.thrust_to_weight * mass * self.gravity
-    }
-
-    /// The quadrotor of one agent: its velocity as given, level, yaw along its heading.
-    pub fn quadrotor(&self, a: &AgentConfig) -> Quadrotor {
-        Quadrotor {
-            mass: a.mass,
-            inertia: Vec3::from(self.inertia),
-            arm_length: self.arm_length,
-            max_thrust: self.max_thrust(a.mass),
-            max_yaw_torque: self.max_yaw_torque,
-            gravity: self.gravity,
-            position: a.initial_position(),
-            velocity: a.initial_velocity(),
-            attitude: Vec3::new(0.0, 0.0, a.heading_deg.unwrap_or(0.0).to_radians()),
-            max_speed: self.max_speed,
-            max_tilt: self.max_tilt_deg.to_radians(),
-        }
     }
 
     /// Checks values; paths are relative to this table.
