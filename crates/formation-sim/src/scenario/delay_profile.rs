@@ -127,3 +127,25 @@ fn positive(path: &str, value: f64, what: &str) -> Result<(), ConfigError> {
         Err(ConfigError::new(path, format!("{what} must be finite and > 0, got {value}")))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn validation_names_the_refused_parameter() {
+        let path = |p: DelayProfile| p.validate().err().map(|e| e.path);
+        assert_eq!(path(DelayProfile::Constant { value: f64::NAN }), Some("value".into()));
+        assert_eq!(path(DelayProfile::Constant { value: -1.0 }), Some("value".into()));
+        assert_eq!(path(DelayProfile::Decaying { a: 0.2, b: 0.0 }), Some("b".into()));
+        assert_eq!(path(DelayProfile::Decaying { a: -0.2, b: 1.0 }), Some("a".into()));
+        assert_eq!(path(DelayProfile::Growing { a: 2.0, b: 0.01, cap: 1.0 }), Some("cap".into()));
+        assert_eq!(path(DelayProfile::Growing { a: 2.0, b: f64::INFINITY, cap: 3.0 }), Some("b".into()));
+        assert_eq!(path(DelayProfile::Piecewise { points: vec![] }), Some("points".into()));
+        assert_eq!(path(DelayProfile::Piecewise { points: vec![[0.0, 1.0], [0.0, 2.0]] }), Some("points[1]".into()));
+        assert_eq!(path(DelayProfile::Piecewise { points: vec![[0.0, 1.0], [1.0, -2.0]] }), Some("points[1]".into()));
+        assert_eq!(path(DelayProfile::Random { min: 0.5, max: 0.1, hold: 1.0 }), Some("max".into()));
+        assert_eq!(path(DelayProfile::Random { min: 0.0, max: 0.1, hold: 0.0 }), Some("hold".into()));
+        assert_eq!(path(DelayProfile::Growing { a: 2.0, b: 0.01, cap: 4.0 }), None);
+    }
+}

@@ -94,3 +94,49 @@ pub(crate) fn finite3(key: &str, v: &[f64; 3]) -> Result<(), ConfigError> {
         None => Ok(()),
     }
 }
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn validation_names_the_offending_key() {
+        let gust = VectorProfile::OneMinusCosine { start: 0.0, duration: 0.0, amplitude: [1.0; 3] };
+        assert_eq!(gust.validate().unwrap_err().path, "duration");
+        let gust = VectorProfile::OneMinusCosine { start: 0.0, duration: -1.0, amplitude: [1.0; 3] };
+        assert_eq!(gust.validate().unwrap_err().message, "must be positive");
+        let sin = VectorProfile::Sinusoid {
+            amplitude: [1.0; 3],
+            frequency: [1.0, f64::NAN, 1.0],
+            phase: [0.0; 3],
+            offset: [0.0; 3],
+        };
+        assert_eq!(sin.validate().unwrap_err().path, "frequency[1]");
+        let step = VectorProfile::Step { time: f64::INFINITY, before: [0.0; 3], after: [0.0; 3] };
+        assert_eq!(step.validate().unwrap_err().path, "time");
+        assert!(VectorProfile::Constant { value: [1.0, 2.0, 3.0] }.validate().is_ok());
+    }
+
+    #[test]
+    fn parses_from_toml_with_defaults() {
+        #[derive(Deserialize)]
+        struct Holder {
+            p: VectorProfile,
+        }
+        let h: Holder =
+            toml::from_str("p = { kind = \"sinusoid\", amplitude = [1.0, 0.0, 0.0], frequency = [2.0, 0.0, 0.0] }")
+                .unwrap();
+        assert_eq!(
+            h.p,
+            VectorProfile::Sinusoid {
+                amplitude: [1.0, 0.0, 0.0],
+                frequency: [2.0, 0.0, 0.0],
+                phase: [0.0; 3],
+                offset: [0.0; 3]
+            }
+        );
+        let bad = toml::from_str::<Holder>("p = { kind = \"constant\", value = [1.0, 0.0, 0.0], typo = 1 }");
+        assert!(bad.is_err());
+    }
+}

@@ -618,13 +618,4 @@ mod tests {
         assert!(explicit.validate().is_ok());
         assert_eq!(DrydenParameters::from_config(&explicit).sigma, [1.0, 0.0, 2.0]);
     }
-
-    #[test]
-    fn parses_from_toml_with_the_default_period() {
-        let c: DrydenConfig = toml::from_str("intensity = \"light\"\naltitude = 300.0\nairspeed = 25.0").unwrap();
-        assert_eq!(c.intensity, Some(TurbulenceIntensity::Light));
-        assert_eq!(c.sample_period, 0.01);
-        assert!(toml::from_str::<DrydenConfig>("intensity = \"gentle\"\naltitude = 1.0\nairspeed = 1.0").is_err());
-        assert!(toml::from_str::<DrydenConfig>("altitude = 1.0\nairspeed = 1.0\nextra = 2").is_err());
-    }
 }

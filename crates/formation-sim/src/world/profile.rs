@@ -37,7 +37,6 @@ impl VectorProfile {
 mod tests {
     use super::*;
     use core::f64::consts::FRAC_PI_2;
-    use serde::Deserialize;
 
     fn close(a: Vector3<f64>, b: [f64; 3]) -> bool {
         (a - Vector3::from(b)).norm() < 1e-12
@@ -103,45 +102,5 @@ mod tests {
                 .is_identically_zero()
         );
         assert!(!VectorProfile::Step { time: 1.0, before: [0.0; 3], after: [0.0, 0.0, 1.0] }.is_identically_zero());
-    }
-
-    #[test]
-    fn validation_names_the_offending_key() {
-        let gust = VectorProfile::OneMinusCosine { start: 0.0, duration: 0.0, amplitude: [1.0; 3] };
-        assert_eq!(gust.validate().unwrap_err().path, "duration");
-        let gust = VectorProfile::OneMinusCosine { start: 0.0, duration: -1.0, amplitude: [1.0; 3] };
-        assert_eq!(gust.validate().unwrap_err().message, "must be positive");
-        let sin = VectorProfile::Sinusoid {
-            amplitude: [1.0; 3],
-            frequency: [1.0, f64::NAN, 1.0],
-            phase: [0.0; 3],
-            offset: [0.0; 3],
-        };
-        assert_eq!(sin.validate().unwrap_err().path, "frequency[1]");
-        let step = VectorProfile::Step { time: f64::INFINITY, before: [0.0; 3], after: [0.0; 3] };
-        assert_eq!(step.validate().unwrap_err().path, "time");
-        assert!(VectorProfile::Constant { value: [1.0, 2.0, 3.0] }.validate().is_ok());
-    }
-
-    #[test]
-    fn parses_from_toml_with_defaults() {
-        #[derive(Deserialize)]
-        struct Holder {
-            p: VectorProfile,
-        }
-        let h: Holder =
-            toml::from_str("p = { kind = \"sinusoid\", amplitude = [1.0, 0.0, 0.0], frequency = [2.0, 0.0, 0.0] }")
-                .unwrap();
-        assert_eq!(
-            h.p,
-            VectorProfile::Sinusoid {
-                amplitude: [1.0, 0.0, 0.0],
-                frequency: [2.0, 0.0, 0.0],
-                phase: [0.0; 3],
-                offset: [0.0; 3]
-            }
-        );
-        let bad = toml::from_str::<Holder>("p = { kind = \"constant\", value = [1.0, 0.0, 0.0], typo = 1 }");
-        assert!(bad.is_err());
     }
 }
