@@ -6,6 +6,7 @@ use std::path::Path;
 
 use formation_core::Vec3;
 
+use crate::scenario::disturbance_config::WindConfig;
 use crate::ConfigError;
 use crate::kinds::{build_controller, controller_kind, safety_settings};
 use crate::scenario::locate::{location_of, span_of_path};
@@ -60,7 +61,7 @@ pub fn validate(s: &Scenario) -> Result<(), ConfigError> {
     let kind = controller_kind(&s.controller)?;
     safety_settings(s, &*kind)?;
     if let Some(c) = &s.compare {
-        c.validate(s).map_err(|e| e.within("compare"))?;
+        c.validate(s, validate).map_err(|e| e.within("compare"))?;
     }
     if kind.needs_strong_connectivity() {
         check_strong_connectivity(s)?;
@@ -177,7 +178,7 @@ fn check_strong_connectivity(s: &Scenario) -> Result<(), ConfigError> {
 }
 
 /// True when the wind section asks for no wind at all.
-fn is_calm(wind: &crate::world::WindConfig) -> bool {
+fn is_calm(wind: &WindConfig) -> bool {
     wind.mean == [0.0; 3] && wind.gusts.is_empty() && wind.turbulence.is_none()
 }
 

@@ -6,7 +6,7 @@ use crate::agent::AgentController;
 use crate::safety::FilteredController;
 use crate::safety::safety_config::ResolvedSafety;
 use crate::scenario::{AgentConfig, LeaderConfig, PlantConfig};
-use crate::world::TargetConfig;
+use crate::scenario::target_config::TargetConfig;
 
 /// What one drone's controller is built from: its own data and the few shared facts a
 /// law needs (never the whole scenario).

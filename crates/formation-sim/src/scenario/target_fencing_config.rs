@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 
 use super::{AgentConfig, PlantConfig};
 use crate::ConfigError;
-use crate::world::TargetConfig;
+use super::target_config::TargetConfig;
 
 /// The section's key from the document root.
 const KEY: &str = "controller.target_fencing";
