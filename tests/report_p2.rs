@@ -174,7 +174,7 @@ fn slack_cables_of_the_diverging_smc_baseline_reach_the_summary_and_the_log() {
     );
     assert!(p.min_cable_tension < 0.0 && p.slack_samples > 0);
     assert!(!p.slack_events.is_empty() && p.slack_event_count >= p.slack_events.len());
-    assert!(p.slack_events.len() <= formation_sim::payload_watch::MAX_SLACK_EVENTS);
+    assert!(p.slack_events.len() <= formation_sim::world::payload_watch::MAX_SLACK_EVENTS);
     for e in &p.slack_events {
         assert!(e.start <= e.end && e.min_tension < 0.0 && e.cable < 4);
         assert!(e.min_tension >= p.min_cable_tension);

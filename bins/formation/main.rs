@@ -153,8 +153,8 @@ fn run_cli(cli: Cli) -> Result<ExitCode> {
                 let safety = || rows.iter().filter_map(|r| r.safety.as_ref().map(|s| (r.label.as_str(), s)));
                 write_safety_table(
                     &out,
-                    formation_sim::safety_rows::safety_text(safety()),
-                    formation_sim::safety_rows::safety_markdown(safety()),
+                    formation_sim::compare::safety_rows::safety_text(safety()),
+                    formation_sim::compare::safety_rows::safety_markdown(safety()),
                 )?;
                 return Ok(ExitCode::SUCCESS);
             }

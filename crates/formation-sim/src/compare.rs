@@ -7,6 +7,8 @@
 //! `[compare.variants.controller.<kind>]` table exactly like the scenario's own `[controller]`.
 //! Everything else (plant, agents, leader, network, disturbances) is shared by every run.
 
+pub mod safety_rows;
+
 use std::time::Instant;
 
 use serde::Serialize;
@@ -40,7 +42,7 @@ pub struct CompareRow {
     pub tick_wall_time_us: f64,
     /// separation and safety-filter figures (scenarios with a `[safety]` section)
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub safety: Option<crate::safety_rows::SafetyRow>,
+    pub safety: Option<crate::compare::safety_rows::SafetyRow>,
 }
 
 /// The whole comparison.
@@ -138,7 +140,7 @@ fn run_row(
         chattering: f.map_or([nan; 3], |f| f.command_variation_rate()),
         limit_time_fraction: f.map_or(nan, |f| f.limit_time_fraction().iter().map(|(_, x)| *x).fold(0.0, f64::max)),
         tick_wall_time_us: wall.as_secs_f64() * 1e6 / ticks.max(1) as f64,
-        safety: crate::safety_rows::SafetyRow::of(&sim),
+        safety: crate::compare::safety_rows::SafetyRow::of(&sim),
     };
     sim.finish()?;
     Ok(row)

@@ -26,7 +26,7 @@ pub struct SlungLoadRow {
     /// why the run stopped early, if it did
     pub diverged: Option<String>,
     /// separation and safety-filter figures (scenarios with a `[safety]` section)
-    pub safety: Option<crate::safety_rows::SafetyRow>,
+    pub safety: Option<crate::compare::safety_rows::SafetyRow>,
 }
 
 /// True for a scenario whose comparison this module tabulates.

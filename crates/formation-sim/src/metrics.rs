@@ -2,7 +2,6 @@
 
 pub mod fencing;
 pub mod formation_error;
-pub mod pairwise;
 pub mod run_metrics;
 pub mod step_response;
 pub mod sync_error;
@@ -10,7 +9,7 @@ pub mod tracking_indices;
 
 pub use fencing::{FencingBounds, FencingMetrics, FencingPoint, FencingStep, FencingSummary, LinkEvent, fencing_error};
 pub use formation_error::{FormationMetrics, FormationPoint, FormationSample, FormationSummary};
-pub use pairwise::{ClosestPair, closest_pair};
+pub use crate::spatial::pairwise::{ClosestPair, closest_pair};
 pub use run_metrics::{RunMetrics, RunMetricsSummary, SeriesPoint};
 pub use step_response::{StepResponse, step_response};
 pub use sync_error::{max_velocity_error, sync_error};

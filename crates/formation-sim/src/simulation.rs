@@ -12,7 +12,7 @@ use crate::integrate::{DormandPrince, Integrator, IntegratorKind, Rk4};
 use crate::metrics::run_metrics::AgentSample;
 use crate::metrics::{ClosestPair, FormationSample, RunMetrics};
 use crate::network::Network;
-use crate::payload_watch::PayloadWatch;
+use crate::world::payload_watch::PayloadWatch;
 use crate::plant::{AnyPlant, Plant};
 use crate::record::{AgentFrame, Frame, MetricsFrame, RecordMeta, Recorder};
 use crate::scenario::Scenario;

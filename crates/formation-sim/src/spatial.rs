@@ -4,6 +4,7 @@
 
 pub mod cell_grid;
 pub mod closest_pair;
+pub mod pairwise;
 pub mod range_query;
 
 pub use cell_grid::CellGrid;

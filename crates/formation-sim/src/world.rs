@@ -12,6 +12,7 @@ pub mod extension;
 pub mod fencing_scene;
 pub mod gust;
 pub mod obstacles;
+pub mod payload_watch;
 pub mod profile;
 pub mod target;
 

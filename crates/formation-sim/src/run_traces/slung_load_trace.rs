@@ -53,7 +53,7 @@ pub struct SlungLoadTrace {
     /// the run stopped early: why
     pub diverged: Option<String>,
     /// separation and safety-filter figures (scenarios with a `[safety]` section)
-    pub safety: Option<crate::safety_rows::SafetyRow>,
+    pub safety: Option<crate::compare::safety_rows::SafetyRow>,
 }
 
 fn term(tick: &TickRecord, name: &str) -> Vec3<f64> {
@@ -192,7 +192,7 @@ pub fn record_slung_load_with(scenario: Scenario, options: RunOptions) -> Result
             tr.position[i].push(pos[i]);
         }
     }
-    tr.safety = crate::safety_rows::SafetyRow::of(&sim);
+    tr.safety = crate::compare::safety_rows::SafetyRow::of(&sim);
     // closes the log, if there is one
     sim.finish()?;
     Ok(tr)

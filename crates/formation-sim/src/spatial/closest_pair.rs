@@ -4,8 +4,16 @@
 use formation_core::Vec3;
 
 use super::CellGrid;
-use crate::metrics::ClosestPair;
-use crate::metrics::pairwise::closest_pair;
+use super::pairwise::closest_pair;
+
+/// The closest pair at one instant.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ClosestPair {
+    /// `min_{i<j} E_ij` [m]
+    pub distance: f64,
+    /// the pair `(i, j)`, `i < j`
+    pub pair: [usize; 2],
+}
 
 /// Reusable buffers of the grid search; remembers the last closest pair.
 #[derive(Clone, Debug, Default)]

@@ -10,7 +10,7 @@ use formation_core::{Actuation, ObstacleReading, TargetReading, Vec3};
 use super::{Disturbances, FencingScene};
 use crate::ConfigError;
 use crate::controllers::TickRecord;
-use crate::payload_watch::PayloadWatch;
+use crate::world::payload_watch::PayloadWatch;
 use crate::plant::AnyPlant;
 use crate::record::{RecordError, Recorder};
 use crate::scenario::Scenario;

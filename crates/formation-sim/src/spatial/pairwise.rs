@@ -2,14 +2,7 @@
 
 use formation_core::Vec3;
 
-/// The closest pair at one instant.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ClosestPair {
-    /// `min_{i<j} E_ij` [m]
-    pub distance: f64,
-    /// the pair `(i, j)`, `i < j`
-    pub pair: [usize; 2],
-}
+pub use super::closest_pair::ClosestPair;
 
 /// The closest pair of `positions`, and every `E_ij` (row-major `i < j`) into `pairs`
 /// when it is given. `None` with fewer than two agents.
