@@ -6,9 +6,9 @@ use std::path::Path;
 
 use formation_core::Vec3;
 
-use crate::scenario::disturbance_config::WindConfig;
 use crate::ConfigError;
 use crate::kinds::{build_controller, controller_kind, safety_settings};
+use crate::scenario::disturbance_config::WindConfig;
 use crate::scenario::locate::{location_of, span_of_path};
 use crate::scenario::{PlantConfig, Scenario, ScenarioError};
 

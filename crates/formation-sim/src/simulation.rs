@@ -12,12 +12,12 @@ use crate::integrate::{DormandPrince, Integrator, IntegratorKind, Rk4};
 use crate::metrics::run_metrics::AgentSample;
 use crate::metrics::{ClosestPair, FormationSample, RunMetrics};
 use crate::network::Network;
-use crate::world::payload_watch::PayloadWatch;
 use crate::plant::{AnyPlant, Plant};
 use crate::record::{AgentFrame, Frame, MetricsFrame, RecordMeta, Recorder};
 use crate::scenario::Scenario;
 use crate::spatial::{CellGrid, sense_within};
 use crate::summary::Summary;
+use crate::world::payload_watch::PayloadWatch;
 use crate::world::{AgentReadings, Disturbances, FencingScene, StepState, WorldExtension, extensions_of};
 
 mod agent_ticks;

@@ -5,8 +5,8 @@ use crate::ConfigError;
 use crate::agent::AgentController;
 use crate::safety::FilteredController;
 use crate::safety::safety_config::ResolvedSafety;
-use crate::scenario::{AgentConfig, LeaderConfig, PlantConfig};
 use crate::scenario::target_config::TargetConfig;
+use crate::scenario::{AgentConfig, LeaderConfig, PlantConfig};
 
 /// What one drone's controller is built from: its own data and the few shared facts a
 /// law needs (never the whole scenario).

@@ -5,9 +5,9 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use super::formation_error::{FormationMetrics, FormationSample, FormationSummary};
-use super::pairwise::{ClosestPair, closest_pair};
 use super::sync_error::{max_velocity_error, sync_error};
 use crate::spatial::ClosestPairSearch;
+use crate::spatial::pairwise::{ClosestPair, closest_pair};
 
 /// Per-pair distance tables are kept up to this many agents.
 pub const PAIR_TABLE_MAX_AGENTS: usize = 64;

@@ -8,9 +8,9 @@ use formation_core::observer::{FixedTimeDifferentiatorParams, TargetEstimate};
 use formation_core::potential::{CollisionConnectivityParams, ObstaclePotentialParams};
 use serde::{Deserialize, Serialize};
 
+use super::target_config::TargetConfig;
 use super::{AgentConfig, PlantConfig};
 use crate::ConfigError;
-use super::target_config::TargetConfig;
 
 /// The section's key from the document root.
 const KEY: &str = "controller.target_fencing";

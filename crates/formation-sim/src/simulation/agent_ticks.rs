@@ -12,7 +12,7 @@ use rayon::prelude::*;
 
 use super::Simulation;
 use super::swarm_phases::NO_NEAREST;
-use crate::controllers::{AgentController, TickRecord};
+use crate::agent::{AgentController, TickRecord};
 use crate::metrics::run_metrics::AgentSample;
 use crate::network::Network;
 use crate::plant::swarm::AtInstant;

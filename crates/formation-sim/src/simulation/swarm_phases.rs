@@ -8,7 +8,7 @@ use rayon::prelude::*;
 
 use super::Simulation;
 use super::agent_ticks::AgentView;
-use crate::controllers::AgentController;
+use crate::agent::AgentController;
 use crate::metrics::ClosestPair;
 use crate::plant::Plant;
 use crate::plant::swarm::AtInstant;

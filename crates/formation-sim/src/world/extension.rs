@@ -9,12 +9,12 @@ use formation_core::{Actuation, ObstacleReading, TargetReading, Vec3};
 
 use super::{Disturbances, FencingScene};
 use crate::ConfigError;
-use crate::controllers::TickRecord;
-use crate::world::payload_watch::PayloadWatch;
+use crate::agent::TickRecord;
 use crate::plant::AnyPlant;
 use crate::record::{RecordError, Recorder};
 use crate::scenario::Scenario;
 use crate::summary::Summary;
+use crate::world::payload_watch::PayloadWatch;
 
 /// What one drone senses of the extensions at the start of a control period, handed to
 /// its controller in the observation.
