@@ -12,7 +12,7 @@ use crate::actuation::Actuation;
 use crate::controller::{Controller, TermSink};
 use crate::error::{ParamError, positive};
 use crate::flags::TickFlags;
-use crate::formation::{LoadTrajectoryParams, NeighbourSlot, SlungLoadFormation};
+use crate::formation::{FormationSetpoint, LoadTrajectoryParams, NeighbourSlot, SlungLoadFormation};
 use crate::math::{Vec3, clamp, cst};
 use crate::message::SHARED_LEN;
 use crate::model::attitude_reference;
@@ -124,11 +124,17 @@ pub struct SlungLoadTransport<T: Real> {
     pyramid_slope: T,
 }
 
-/// `cos(theta) cos(phi)` of `attitude` (roll, pitch, yaw), floored at 0.2: the thrust's share
-/// along `e_z` in the z channel's gain `c / m` (section 2.3.4).
+/// The floor of `tilt_cosine`: the z channel's gain stays away from zero however far the drone tilts.
+pub const MIN_TILT_COSINE: f64 = 0.2;
+
+/// `cos(theta) cos(phi)` of `attitude` (roll, pitch, yaw), floored at `MIN_TILT_COSINE`: the
+/// thrust's share along `e_z` in the z channel's gain `c / m` (section 2.3.4).
 pub fn tilt_cosine<T: Real>(attitude: &Vec3<T>) -> T {
-    clamp(attitude.y.cos() * attitude.x.cos(), cst(0.2), T::one())
+    clamp(attitude.y.cos() * attitude.x.cos(), cst(MIN_TILT_COSINE), T::one())
 }
+
+/// The floor of `|cos theta|` in the Euler-angle rates (their singularity at `theta = +-90 deg`).
+const GIMBAL_COSINE_FLOOR: f64 = 1e-3;
 
 /// The smallest cut of the position loop's acceleration toward its reference [m/s^2] by which
 /// a safety filter holds a channel back (`IbsmcChannel::hold`).
@@ -210,12 +216,9 @@ impl<T: Real> SlungLoadTransport<T> {
     fn euler_rates(att: &Vec3<T>, w: &Vec3<T>) -> Vec3<T> {
         let (sp, cp) = (att.x.sin(), att.x.cos());
         let ct = att.y.cos();
-        let tt = att.y.sin() / if ct.abs() > cst(1e-3) { ct } else { cst(1e-3) };
-        Vec3::new(
-            w.x + sp * tt * w.y + cp * tt * w.z,
-            cp * w.y - sp * w.z,
-            (sp * w.y + cp * w.z) / if ct.abs() > cst(1e-3) { ct } else { cst(1e-3) },
-        )
+        let ct = if ct.abs() > cst(GIMBAL_COSINE_FLOOR) { ct } else { cst(GIMBAL_COSINE_FLOOR) };
+        let tt = att.y.sin() / ct;
+        Vec3::new(w.x + sp * tt * w.y + cp * tt * w.z, cp * w.y - sp * w.z, (sp * w.y + cp * w.z) / ct)
     }
 
     fn hover(&self, flags: TickFlags) -> SlungLoadCommand<T> {
@@ -291,6 +294,283 @@ impl<T: Real> Controller<T> for SlungLoadTransport<T> {
     }
 }
 
+/// The plant model of sections 2.3.3-2.3.4 at this tick's state, with last period's inputs.
+#[derive(Clone, Copy, Debug)]
+struct TickModel<T: Real> {
+    /// Euler-angle rates `(phi', theta', psi')` [rad/s]
+    rates: Vec3<T>,
+    /// `tilt_cosine` of the attitude
+    tilt_cosine: T,
+    /// the translational model `U1 b_z / m - g e_z` at the saturated `U1` [m/s^2]
+    translational: Vec3<T>,
+    /// the rotational drift `f` of roll, pitch, yaw [rad/s^2]
+    rotational_drift: Vec3<T>,
+    /// the rotational input gains `(l / J_x, l / J_y, 1 / J_z)`
+    rotational_gain: Vec3<T>,
+    /// the rotational model `f + g sat(U)` [rad/s^2]
+    rotational: Vec3<T>,
+    /// `sat(U_k) - U_k` of last period's inputs (the auxiliary system's drive, section 2.3.5)
+    saturation_gap: [T; 4],
+}
+
+/// The estimates of this tick: EDOs (section 2.3.3) and auxiliary systems (section 2.3.5).
+#[derive(Clone, Copy, Debug)]
+struct TickEstimates<T: Real> {
+    /// translational disturbance `d_t` [m/s^2]
+    translational: Vec3<T>,
+    /// rotational disturbance `d_r` [rad/s^2]
+    rotational: Vec3<T>,
+    /// auxiliary states of `z, phi, theta`
+    aux: Vec3<T>,
+    /// auxiliary state of `psi`
+    aux_yaw: T,
+}
+
+/// The model terms of one IBSMC channel `y'' = drift + gain u + disturbance` (section 2.3.4).
+#[derive(Clone, Copy, Debug)]
+struct ChannelModel<T: Real> {
+    drift: T,
+    gain: T,
+    disturbance: T,
+    /// the auxiliary state `h` of the channels with an auxiliary system (`None`: x, y)
+    aux: Option<T>,
+}
+
+/// What every channel of one tick shares: the time and `K_h`.
+#[derive(Clone, Copy, Debug)]
+struct ChannelClock<T: Real> {
+    time: T,
+    aux_gain: T,
+}
+
+impl<T: Real> ChannelClock<T> {
+    /// The input of one channel tracking `reference` (value, rate) from `output` (value, rate).
+    #[inline]
+    fn input(self, reference: (T, T), output: (T, T), model: ChannelModel<T>) -> ChannelInput<T> {
+        let (aux, aux_gain) = match model.aux {
+            Some(h) => (h, self.aux_gain),
+            None => (T::zero(), T::zero()),
+        };
+        ChannelInput {
+            time: self.time,
+            reference,
+            output,
+            drift: model.drift,
+            gain: model.gain,
+            disturbance: model.disturbance,
+            aux,
+            aux_gain,
+        }
+    }
+}
+
+/// The commands are clamped to this multiple of their tanh limit before the plant's saturation:
+/// `tanh 3 = 0.995`, beyond it the plant's input hardly changes while `sat(U) - U` (the auxiliary
+/// system's drive) keeps growing.
+const COMMAND_LIMIT_MULTIPLE: f64 = 3.0;
+
+/// An input counts as saturated when the tanh saturation moves it by more than this share of it.
+const SATURATION_FLAG_SHARE: f64 = 0.05;
+
+/// The magnitude under which an input counts as zero in the saturation flag [N or N m].
+const SATURATION_FLAG_FLOOR: f64 = 1e-9;
+
+/// `f(a), f(b), f(c)` of three channels' outputs.
+#[inline]
+fn per_axis<T: Real>(o: &[ChannelOutput<T>; 3], f: fn(&ChannelOutput<T>) -> T) -> Vec3<T> {
+    Vec3::new(f(&o[0]), f(&o[1]), f(&o[2]))
+}
+
+/// 1 where the channel's error reached its envelope, 0 else.
+#[inline]
+fn breach<T: Real>(o: &ChannelOutput<T>) -> T {
+    if o.breached { T::one() } else { T::zero() }
+}
+
+/// Some input the tanh saturation changes by more than `SATURATION_FLAG_SHARE` of it.
+#[inline]
+fn any_saturated<T: Real>(inputs: &[T; 4], limits: [T; 4]) -> bool {
+    inputs.iter().zip(limits).any(|(u, lim)| {
+        (tanh_saturation(*u, lim) - *u).abs()
+            > cst::<T>(SATURATION_FLAG_SHARE) * u.abs().max(cst(SATURATION_FLAG_FLOOR))
+    })
+}
+
+/// The body `z` axis `b_z` in the world frame at roll, pitch, yaw `att` (ZYX).
+#[inline]
+fn body_z<T: Real>(att: &Vec3<T>) -> Vec3<T> {
+    let (ph, th, ps) = (att.x, att.y, att.z);
+    Vec3::new(
+        ps.cos() * th.sin() * ph.cos() + ps.sin() * ph.sin(),
+        ps.sin() * th.sin() * ph.cos() - ps.cos() * ph.sin(),
+        th.cos() * ph.cos(),
+    )
+}
+
+impl<T: Real> SlungLoadTransport<T> {
+    /// The translational and rotational models at `own` with last period's inputs as the
+    /// controller models them (tanh saturation, P2 Table 1).
+    #[inline]
+    fn model(&self, own: &OwnState<T>) -> TickModel<T> {
+        let p = &self.params;
+        let att = own.attitude;
+        let rates = Self::euler_rates(&att, &own.angular_rate);
+        let (c_tilt, bz) = (tilt_cosine(&att), body_z(&att));
+        let sat: [T; 4] = core::array::from_fn(|k| tanh_saturation(self.last[k], p.input_limits[k]));
+        let saturation_gap: [T; 4] = core::array::from_fn(|k| sat[k] - self.last[k]);
+        // translational model: zeta'' = U1 bz / m - g e_z + d
+        let translational = bz * (sat[0] / p.mass) - Vec3::new(T::zero(), T::zero(), p.gravity);
+        let (j, l) = (p.inertia, p.arm_length);
+        let rotational_drift = Vec3::new(
+            (j[1] - j[2]) / j[0] * rates.y * rates.z,
+            (j[2] - j[0]) / j[1] * rates.x * rates.z,
+            (j[0] - j[1]) / j[2] * rates.x * rates.y,
+        );
+        let rotational_gain = Vec3::new(l / j[0], l / j[1], T::one() / j[2]);
+        let rotational = rotational_drift + rotational_gain.component_mul(&Vec3::new(sat[1], sat[2], sat[3]));
+        TickModel {
+            rates,
+            tilt_cosine: c_tilt,
+            translational,
+            rotational_drift,
+            rotational_gain,
+            rotational,
+            saturation_gap,
+        }
+    }
+
+    /// Steps the EDOs (warm-started on the first tick) and the auxiliary systems.
+    #[inline]
+    fn estimate(&mut self, velocity: Vec3<T>, model: &TickModel<T>, dt: T, flags: &mut TickFlags) -> TickEstimates<T> {
+        let (translational, rotational) = match self.edo.as_mut() {
+            Some([a, b]) => {
+                if self.reference_prev.is_none() {
+                    a.warm_start(velocity);
+                    b.warm_start(model.rates);
+                }
+                let ea = a.update(velocity, model.translational, dt);
+                let eb = b.update(model.rates, model.rotational, dt);
+                flags.non_finite_input |= ea.non_finite_input || eb.non_finite_input;
+                (ea.disturbance, eb.disturbance)
+            }
+            None => (Vec3::zeros(), Vec3::zeros()),
+        };
+        let g_z = model.tilt_cosine / self.params.mass;
+        let (gain_r, gap) = (model.rotational_gain, model.saturation_gap);
+        let (aux, aux_yaw) = match self.aux.as_mut() {
+            Some([a, b]) => {
+                let ha = a.update(Vec3::new(g_z, gain_r.x, gain_r.y), Vec3::new(gap[0], gap[1], gap[2]), dt);
+                let hb =
+                    b.update(Vec3::new(gain_r.z, T::zero(), T::zero()), Vec3::new(gap[3], T::zero(), T::zero()), dt);
+                (ha, hb.x)
+            }
+            None => (Vec3::zeros(), T::zero()),
+        };
+        TickEstimates { translational, rotational, aux, aux_yaw }
+    }
+
+    /// Steps the x, y, z channels toward `set`.
+    #[inline]
+    fn step_position(
+        &mut self,
+        clock: ChannelClock<T>,
+        set: &FormationSetpoint<T>,
+        own: &OwnState<T>,
+        model: &TickModel<T>,
+        est: &TickEstimates<T>,
+        dt: T,
+    ) -> [ChannelOutput<T>; 3] {
+        let (m, g) = (self.params.mass, self.params.gravity);
+        let (pos, vel, d_t) = (own.position, own.velocity, est.translational);
+        let horizontal = |d: T| ChannelModel { drift: T::zero(), gain: T::one() / m, disturbance: d, aux: None };
+        let cx = self.position[0]
+            .step(&clock.input((set.position.x, set.velocity.x), (pos.x, vel.x), horizontal(d_t.x)), dt);
+        let cy = self.position[1]
+            .step(&clock.input((set.position.y, set.velocity.y), (pos.y, vel.y), horizontal(d_t.y)), dt);
+        let vertical =
+            ChannelModel { drift: -g, gain: model.tilt_cosine / m, disturbance: d_t.z, aux: Some(est.aux.x) };
+        let cz = self.position[2].step(&clock.input((set.position.z, set.velocity.z), (pos.z, vel.z), vertical), dt);
+        [cx, cy, cz]
+    }
+
+    /// The channels whose progress the filter held back (its `change` of their acceleration
+    /// against their error by more than `HOLD_TOLERANCE`): their envelope clocks and integrals wait.
+    #[inline]
+    fn hold_cut_channels(&mut self, change: Vec3<T>, position: &[ChannelOutput<T>; 3], dt: T) {
+        let cut = [(change.x, position[0].error), (change.y, position[1].error), (change.z, position[2].error)];
+        for (channel, (change, error)) in self.position.iter_mut().zip(cut) {
+            channel.wait_for_the_error();
+            if change * error.signum() < -cst::<T>(HOLD_TOLERANCE) {
+                channel.hold(dt);
+            }
+        }
+    }
+
+    /// The filtered rate of the attitude reference `att_ref` at `t` (first-order filter of the
+    /// differences, time constant `derivative_filter`).
+    #[inline]
+    fn reference_rate(&mut self, t: T, att_ref: Vec3<T>, dt: T) -> Vec3<T> {
+        if let Some((t_prev, r_prev)) = self.reference_prev {
+            let h = t - t_prev;
+            if h > T::zero() {
+                let raw = (att_ref - r_prev) / h;
+                let a = dt / (self.params.derivative_filter + dt);
+                self.reference_rate += (raw - self.reference_rate) * a;
+            }
+        }
+        self.reference_prev = Some((t, att_ref));
+        self.reference_rate
+    }
+
+    /// Steps the roll, pitch, yaw channels toward `att_ref`.
+    #[inline]
+    fn step_attitude(
+        &mut self,
+        clock: ChannelClock<T>,
+        att_ref: Vec3<T>,
+        own: &OwnState<T>,
+        model: &TickModel<T>,
+        est: &TickEstimates<T>,
+        dt: T,
+    ) -> [ChannelOutput<T>; 3] {
+        let rr = self.reference_rate(clock.time, att_ref, dt);
+        let (att, rates) = (own.attitude, model.rates);
+        let (drift, gain, d_r) = (model.rotational_drift, model.rotational_gain, est.rotational);
+        let c_phi = self.attitude[0].step(
+            &clock.input(
+                (att_ref.x, rr.x),
+                (att.x, rates.x),
+                ChannelModel { drift: drift.x, gain: gain.x, disturbance: d_r.x, aux: Some(est.aux.y) },
+            ),
+            dt,
+        );
+        let c_theta = self.attitude[1].step(
+            &clock.input(
+                (att_ref.y, rr.y),
+                (att.y, rates.y),
+                ChannelModel { drift: drift.y, gain: gain.y, disturbance: d_r.y, aux: Some(est.aux.z) },
+            ),
+            dt,
+        );
+        let c_psi = self.attitude[2].step(
+            &clock.input(
+                (att_ref.z, rr.z),
+                (att.z, rates.z),
+                ChannelModel { drift: drift.z, gain: gain.z, disturbance: d_r.z, aux: Some(est.aux_yaw) },
+            ),
+            dt,
+        );
+        [c_phi, c_theta, c_psi]
+    }
+
+    /// `u` clamped to `COMMAND_LIMIT_MULTIPLE` times input `k`'s limit.
+    #[inline]
+    fn limit_command(&self, u: T, k: usize) -> T {
+        let bound = self.params.input_limits[k] * cst(COMMAND_LIMIT_MULTIPLE);
+        clamp(u, -bound, bound)
+    }
+}
+
 /// The safety filter's hook: the position channels' command `(u_x/m, u_y/m, g_z U1 - g)` and the
 /// EDO's `d_t` go through `filter` before the attitude reference of section 2.3.6 (docs/safety.md,
 /// "P2's slung load").
@@ -316,94 +596,19 @@ impl<T: Real> FilteredTick<T> for SlungLoadTransport<T> {
             offset: Vec3::new(r.message.shared[3], r.message.shared[4], r.message.shared[5]),
         });
         let set = self.generator.step(load.position, load.velocity, slots, dt);
-        let att = own.attitude;
-        let rates = Self::euler_rates(&att, &own.angular_rate);
         let (m, g) = (p.mass, p.gravity);
-        let (c_tilt, bz) = {
-            let (ph, th, ps) = (att.x, att.y, att.z);
-            let bz = Vec3::new(
-                ps.cos() * th.sin() * ph.cos() + ps.sin() * ph.sin(),
-                ps.sin() * th.sin() * ph.cos() - ps.cos() * ph.sin(),
-                th.cos() * ph.cos(),
-            );
-            (tilt_cosine(&att), bz)
-        };
-        // applied inputs of the last period as the controller models them (tanh saturation)
-        let sat: [T; 4] = core::array::from_fn(|k| tanh_saturation(self.last[k], p.input_limits[k]));
-        let delta_u: [T; 4] = core::array::from_fn(|k| sat[k] - self.last[k]);
-        // translational model: zeta'' = U1 bz / m - g e_z + d
-        let model_t = bz * (sat[0] / m) - Vec3::new(T::zero(), T::zero(), g);
-        let (j, l) = (p.inertia, p.arm_length);
-        let drift_r = Vec3::new(
-            (j[1] - j[2]) / j[0] * rates.y * rates.z,
-            (j[2] - j[0]) / j[1] * rates.x * rates.z,
-            (j[0] - j[1]) / j[2] * rates.x * rates.y,
-        );
-        let gain_r = Vec3::new(l / j[0], l / j[1], T::one() / j[2]);
-        let model_r = drift_r + gain_r.component_mul(&Vec3::new(sat[1], sat[2], sat[3]));
-        let (d_t, d_r) = match self.edo.as_mut() {
-            Some([a, b]) => {
-                if self.reference_prev.is_none() {
-                    a.warm_start(own.velocity);
-                    b.warm_start(rates);
-                }
-                let ea = a.update(own.velocity, model_t, dt);
-                let eb = b.update(rates, model_r, dt);
-                flags.non_finite_input |= ea.non_finite_input || eb.non_finite_input;
-                (ea.disturbance, eb.disturbance)
-            }
-            None => (Vec3::zeros(), Vec3::zeros()),
-        };
-        let g_z = c_tilt / m;
-        let (h_a, h_y) = match self.aux.as_mut() {
-            Some([a, b]) => {
-                let ha =
-                    a.update(Vec3::new(g_z, gain_r.x, gain_r.y), Vec3::new(delta_u[0], delta_u[1], delta_u[2]), dt);
-                let hb = b.update(
-                    Vec3::new(gain_r.z, T::zero(), T::zero()),
-                    Vec3::new(delta_u[3], T::zero(), T::zero()),
-                    dt,
-                );
-                (ha, hb.x)
-            }
-            None => (Vec3::zeros(), T::zero()),
-        };
-        let k_h = p.aux_gain.unwrap_or(T::zero());
-        let input = |k: usize, r: (T, T), y: (T, T), drift: T, gain: T, d: T, h: T| ChannelInput {
-            time: t,
-            reference: r,
-            output: y,
-            drift,
-            gain,
-            disturbance: d,
-            aux: h,
-            aux_gain: if k == 0 { T::zero() } else { k_h },
-        };
-        let pos = own.position;
-        let vel = own.velocity;
-        let cx = self.position[0].step(
-            &input(0, (set.position.x, set.velocity.x), (pos.x, vel.x), T::zero(), T::one() / m, d_t.x, T::zero()),
-            dt,
-        );
-        let cy = self.position[1].step(
-            &input(0, (set.position.y, set.velocity.y), (pos.y, vel.y), T::zero(), T::one() / m, d_t.y, T::zero()),
-            dt,
-        );
-        let cz = self.position[2]
-            .step(&input(1, (set.position.z, set.velocity.z), (pos.z, vel.z), -g, g_z, d_t.z, h_a.x), dt);
+        let model = self.model(&own);
+        let est = self.estimate(own.velocity, &model, dt, &mut flags);
+        let g_z = model.tilt_cosine / m;
+        let clock = ChannelClock { time: t, aux_gain: p.aux_gain.unwrap_or(T::zero()) };
+        let position = self.step_position(clock, &set, &own, &model, &est, dt);
+        let [cx, cy, cz] = position;
         // the safety filter's hook: the channels ask `a = (u_x/m, u_y/m, g_z U1 - g)` of the
         // thrust, the drone realises `a + d_t` (docs/safety.md, "P2's slung load")
-        let asked = self.within_limits(Vec3::new(cx.u / m, cy.u / m, g_z * cz.u - g), c_tilt);
-        let (u_x, u_y, u_z) = match filter.filter_disturbed(obs, asked, d_t) {
+        let asked = self.within_limits(Vec3::new(cx.u / m, cy.u / m, g_z * cz.u - g), model.tilt_cosine);
+        let (u_x, u_y, u_z) = match filter.filter_disturbed(obs, asked, est.translational) {
             Some(a) if a.iter().all(|v| v.is_finite()) => {
-                // the channels whose progress the filter held back: their envelope clocks and integrals wait
-                let cut = [(a.x - asked.x, cx.error), (a.y - asked.y, cy.error), (a.z - asked.z, cz.error)];
-                for (channel, (change, error)) in self.position.iter_mut().zip(cut) {
-                    channel.wait_for_the_error();
-                    if change * error.signum() < -cst::<T>(HOLD_TOLERANCE) {
-                        channel.hold(dt);
-                    }
-                }
+                self.hold_cut_channels(a - asked, &position, dt);
                 (a.x * m, a.y * m, (a.z + g) / g_z)
             }
             Some(_) => {
@@ -412,61 +617,39 @@ impl<T: Real> FilteredTick<T> for SlungLoadTransport<T> {
             }
             None => (cx.u, cy.u, cz.u),
         };
-        let limit_cmd = |u: T, k: usize| clamp(u, -p.input_limits[k] * cst(3.0), p.input_limits[k] * cst(3.0));
-        let u1 = clamp(u_z, T::zero(), p.input_limits[0] * cst(3.0));
+        let u1 = clamp(u_z, T::zero(), p.input_limits[0] * cst(COMMAND_LIMIT_MULTIPLE));
         // section 2.3.6: the tilt that realises u_x, u_y
         let reference = attitude_reference(u_x, u_y, tanh_saturation(u1, p.input_limits[0]), p.yaw, p.max_tilt);
         flags.saturated |= reference.clamped;
         let att_ref = Vec3::new(reference.roll, reference.pitch, p.yaw);
-        if let Some((t_prev, r_prev)) = self.reference_prev {
-            let h = t - t_prev;
-            if h > T::zero() {
-                let raw = (att_ref - r_prev) / h;
-                let a = dt / (p.derivative_filter + dt);
-                self.reference_rate += (raw - self.reference_rate) * a;
-            }
-        }
-        self.reference_prev = Some((t, att_ref));
-        let rr = self.reference_rate;
-        let c_phi = self.attitude[0]
-            .step(&input(1, (att_ref.x, rr.x), (att.x, rates.x), drift_r.x, gain_r.x, d_r.x, h_a.y), dt);
-        let c_theta = self.attitude[1]
-            .step(&input(1, (att_ref.y, rr.y), (att.y, rates.y), drift_r.y, gain_r.y, d_r.y, h_a.z), dt);
-        let c_psi =
-            self.attitude[2].step(&input(1, (att_ref.z, rr.z), (att.z, rates.z), drift_r.z, gain_r.z, d_r.z, h_y), dt);
-        let inputs = [u1, limit_cmd(c_phi.u, 1), limit_cmd(c_theta.u, 2), limit_cmd(c_psi.u, 3)];
-        for (u, lim) in inputs.iter().zip(p.input_limits) {
-            if (tanh_saturation(*u, lim) - *u).abs() > cst::<T>(0.05) * u.abs().max(cst(1e-9)) {
-                flags.saturated = true;
-            }
-        }
+        let attitude = self.step_attitude(clock, att_ref, &own, &model, &est, dt);
+        let inputs = [
+            u1,
+            self.limit_command(attitude[0].u, 1),
+            self.limit_command(attitude[1].u, 2),
+            self.limit_command(attitude[2].u, 3),
+        ];
+        flags.saturated |= any_saturated(&inputs, p.input_limits);
         self.last = inputs;
-        let ch3 = |a: &ChannelOutput<T>, b: &ChannelOutput<T>, c: &ChannelOutput<T>, f: fn(&ChannelOutput<T>) -> T| {
-            Vec3::new(f(a), f(b), f(c))
-        };
-        let breach = |o: &ChannelOutput<T>| if o.breached { T::one() } else { T::zero() };
-        let torque = Vec3::new(l * inputs[1], l * inputs[2], inputs[3]);
+        let torque = Vec3::new(p.arm_length * inputs[1], p.arm_length * inputs[2], inputs[3]);
         SlungLoadCommand {
             actuation: Actuation::ThrustTorque { thrust: inputs[0], torque },
             inputs,
             horizontal_force: [u_x, u_y],
             desired_position: set.position,
-            position_error: ch3(&cx, &cy, &cz, |o| o.error),
-            position_upper: ch3(&cx, &cy, &cz, |o| o.upper),
-            position_lower: ch3(&cx, &cy, &cz, |o| o.lower),
+            position_error: per_axis(&position, |o| o.error),
+            position_upper: per_axis(&position, |o| o.upper),
+            position_lower: per_axis(&position, |o| o.lower),
             attitude_reference: att_ref,
-            attitude_error: ch3(&c_phi, &c_theta, &c_psi, |o| o.error),
-            attitude_upper: ch3(&c_phi, &c_theta, &c_psi, |o| o.upper),
-            attitude_lower: ch3(&c_phi, &c_theta, &c_psi, |o| o.lower),
-            disturbance: d_t * m,
-            attitude_disturbance: d_r,
-            sliding: ch3(&cx, &cy, &cz, |o| o.sliding),
-            aux: h_a,
-            aux_yaw: h_y,
-            envelope_breached: [
-                Vec3::new(breach(&cx), breach(&cy), breach(&cz)),
-                Vec3::new(breach(&c_phi), breach(&c_theta), breach(&c_psi)),
-            ],
+            attitude_error: per_axis(&attitude, |o| o.error),
+            attitude_upper: per_axis(&attitude, |o| o.upper),
+            attitude_lower: per_axis(&attitude, |o| o.lower),
+            disturbance: est.translational * m,
+            attitude_disturbance: est.rotational,
+            sliding: per_axis(&position, |o| o.sliding),
+            aux: est.aux,
+            aux_yaw: est.aux_yaw,
+            envelope_breached: [per_axis(&position, breach), per_axis(&attitude, breach)],
             flags,
         }
     }
