@@ -11,7 +11,7 @@ use crate::actuation::Actuation;
 use crate::controller::{Controller, TermSink};
 use crate::error::{ParamError, non_negative, positive};
 use crate::flags::TickFlags;
-use crate::formation::{FormationReference, FormationReferenceParams};
+use crate::formation::{FormationReference, FormationReferenceParams, ReferencePoint};
 use crate::math::{Vec3, clamp, is_finite3};
 use crate::message::SHARED_LEN;
 use crate::model::thrust_vector;
@@ -217,30 +217,25 @@ impl<T: Real, const N: usize> Controller<T> for DelaySynchronization<T, N> {
     }
 }
 
-/// The safety filter's hook: P4's `u / m` goes through `filter` before `thrust_vector` and
-/// the attitude loop; the predictor integrates what is realised (docs/safety.md, "Quadrotors").
-impl<T: Real, const N: usize> FilteredTick<T> for DelaySynchronization<T, N> {
-    fn tick_filtered<F: AccelerationFilter<T>>(
-        &mut self,
-        obs: &Observation<'_, T>,
-        dt: T,
-        filter: &mut F,
-    ) -> DelaySyncCommand<T> {
-        if !obs.own.is_finite() || !obs.time.is_finite() || !dt.is_finite() || dt <= T::zero() {
-            return self.hover();
-        }
-        let p = self.params;
-        let mut flags = TickFlags::default();
-        let r = self.reference.sample(obs.time);
-        self.reference.advance(obs.time, dt);
+/// The terms of P4's law at one tick.
+#[derive(Clone, Copy, Debug)]
+struct LawTerms<T: Real> {
+    /// `Theta_i` [m]
+    theta: Vec3<T>,
+    /// `Theta_i'` [m/s]
+    theta_rate: Vec3<T>,
+    /// `c^-1 (eta' - c' q')` [m/s^2]
+    feedforward: Vec3<T>,
+    /// `c^-1 (lambda1 Theta' + lambda2 Theta + lambda3 (xi_i - xi_{i-1})) / m` [m/s^2]
+    feedback: Vec3<T>,
+}
 
-        // what drone i knows of itself: its state tau_i ago, and its error then
-        let (pos_d, vel_d) = self.measurement.push((obs.own.position, obs.own.velocity));
-        let (ref_d, scale_d) = self.past_reference.push((r.position, r.scale));
-        let own = scale_d.component_mul(&(ref_d - pos_d));
-        self.delayed_error = own;
-
-        // xi_i - xi_{i-1} from the neighbours' broadcast c_j e_j(t - tau_j)
+impl<T: Real, const N: usize> DelaySynchronization<T, N> {
+    /// `xi_i - xi_{i-1}` from this drone's delayed error `own` and the neighbours' broadcast
+    /// `c_j e_j(t - tau_j)`; a non-finite broadcast is skipped and flagged.
+    #[inline]
+    fn sync_difference(&self, obs: &Observation<'_, T>, own: Vec3<T>, flags: &mut TickFlags) -> Vec3<T> {
+        let p = &self.params;
         let (mut prev, mut next) = (None, None);
         for rx in obs.received {
             let v = Vec3::new(rx.message.shared[0], rx.message.shared[1], rx.message.shared[2]);
@@ -256,19 +251,28 @@ impl<T: Real, const N: usize> FilteredTick<T> for DelaySynchronization<T, N> {
         }
         let xi = next.map_or(Vec3::zeros(), |n| own - n);
         let xi_prev = prev.map_or(Vec3::zeros(), |q| q - own);
-        let sync = xi - xi_prev;
+        xi - xi_prev
+    }
 
-        // the state now, predicted across tau_i from the commands in flight
+    /// The state now from the measurement `tau_i` ago, predicted across `tau_i` from the commands
+    /// in flight when `predict` is set (reading R6).
+    #[inline]
+    fn predict(&mut self, pos_d: Vec3<T>, vel_d: Vec3<T>) -> (Vec3<T>, Vec3<T>) {
         let (model_p_d, model_v_d) = self.past_model.push(self.model);
         // Smith-style: p(t) = p(t - tau) + v(t - tau) tau + the displacement of the commanded
         // velocity change since t - tau; v(t) = v(t - tau) + the commanded velocity change
-        let (pos, vel) = if p.predict {
+        if self.params.predict {
             let lag = (self.model.0 - model_p_d) - model_v_d * self.tau;
             (pos_d + vel_d * self.tau + lag, vel_d + (self.model.1 - model_v_d))
         } else {
             (pos_d, vel_d)
-        };
+        }
+    }
 
+    /// `Theta_i`, `Theta_i'` and the law's two accelerations at the (predicted) state `pos, vel`.
+    #[inline]
+    fn law(&mut self, r: &ReferencePoint<T>, pos: Vec3<T>, vel: Vec3<T>, sync: Vec3<T>, dt: T) -> LawTerms<T> {
+        let p = self.params;
         let (c, dc) = (r.scale, r.scale_rate);
         let e = r.position - pos;
         let de = r.velocity - vel;
@@ -291,9 +295,38 @@ impl<T: Real, const N: usize> FilteredTick<T> for DelaySynchronization<T, N> {
             (p.lambda1.component_mul(&theta_rate) + p.lambda2.component_mul(&theta) + p.lambda3.component_mul(&sync))
                 .component_div(&c)
                 / p.mass;
+        LawTerms { theta, theta_rate, feedforward, feedback }
+    }
+}
+
+/// The safety filter's hook: P4's `u / m` goes through `filter` before `thrust_vector` and
+/// the attitude loop; the predictor integrates what is realised (docs/safety.md, "Quadrotors").
+impl<T: Real, const N: usize> FilteredTick<T> for DelaySynchronization<T, N> {
+    fn tick_filtered<F: AccelerationFilter<T>>(
+        &mut self,
+        obs: &Observation<'_, T>,
+        dt: T,
+        filter: &mut F,
+    ) -> DelaySyncCommand<T> {
+        if !obs.own.is_finite() || !obs.time.is_finite() || !dt.is_finite() || dt <= T::zero() {
+            return self.hover();
+        }
+        let p = self.params;
+        let mut flags = TickFlags::default();
+        let r = self.reference.sample(obs.time);
+        self.reference.advance(obs.time, dt);
+
+        // what drone i knows of itself: its state tau_i ago, and its error then
+        let (pos_d, vel_d) = self.measurement.push((obs.own.position, obs.own.velocity));
+        let (ref_d, scale_d) = self.past_reference.push((r.position, r.scale));
+        let own = scale_d.component_mul(&(ref_d - pos_d));
+        self.delayed_error = own;
+        let sync = self.sync_difference(obs, own, &mut flags);
+        let (pos, vel) = self.predict(pos_d, vel_d);
+        let law = self.law(&r, pos, vel, sync, dt);
 
         let tv = thrust_vector(
-            filter.filter(obs, feedforward + feedback),
+            filter.filter(obs, law.feedforward + law.feedback),
             r.yaw,
             &obs.own.attitude,
             p.mass,
@@ -312,10 +345,10 @@ impl<T: Real, const N: usize> FilteredTick<T> for DelaySynchronization<T, N> {
             reference: r.position,
             delayed_error: own,
             sync,
-            theta,
-            theta_rate,
-            feedforward,
-            feedback,
+            theta: law.theta,
+            theta_rate: law.theta_rate,
+            feedforward: law.feedforward,
+            feedback: law.feedback,
             acceleration: tv.acceleration,
             attitude_setpoint: tv.attitude,
             torque,
