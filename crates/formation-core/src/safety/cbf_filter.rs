@@ -275,11 +275,11 @@ impl<T: Real, const M: usize> CbfFilter<T, M> {
         bound: &InputPolytope<T>,
         own_margin: OwnMotionMargin<T>,
     ) -> SafetyCommand<T> {
-        let mut non_finite = false;
+        let mut tally = BarrierTally { built: 0, dropped: 0, non_finite: false };
         let nominal = if is_finite3(&nominal) {
             nominal
         } else {
-            non_finite = true;
+            tally.non_finite = true;
             Vec3::zeros()
         };
         let own = &obs.own;
@@ -287,21 +287,40 @@ impl<T: Real, const M: usize> CbfFilter<T, M> {
             return self.brake(nominal, &Vec3::zeros(), bound, true, 0);
         }
         self.len = 0;
-        let mut dropped = 0u16;
-        let mut built = 0u16;
         let p = self.params;
         let finite_or_zero = |x: T| if x.is_finite() && x > T::zero() { x } else { T::zero() };
         // the own margin, all of it in this drone's share of a pair and all of an obstacle's
-        let (own_p, own_v) = (finite_or_zero(own_margin.position), finite_or_zero(own_margin.velocity));
-        let (pair_p, pair_v) = (own_p / p.share, own_v / p.share);
+        let solo = OwnMotionMargin {
+            position: finite_or_zero(own_margin.position),
+            velocity: finite_or_zero(own_margin.velocity),
+        };
+        let pair = OwnMotionMargin { position: solo.position / p.share, velocity: solo.velocity / p.share };
+        self.add_neighbours(obs, &nominal, pair, &mut tally);
+        self.add_obstacles(obs, &nominal, solo, &mut tally);
+        self.solve(nominal, bound, &tally, &own.velocity)
+    }
+
+    /// The barriers of the sensed neighbours and, for those not sensed, of the last message
+    /// received, propagated over its age with the delay margin; `pair` is the own margin.
+    #[inline]
+    fn add_neighbours(
+        &mut self,
+        obs: &Observation<'_, T>,
+        nominal: &Vec3<T>,
+        pair: OwnMotionMargin<T>,
+        tally: &mut BarrierTally,
+    ) {
+        let p = self.params;
+        let own = &obs.own;
         for s in obs.sensed {
             let reading = RelativeReading {
                 position: s.relative_position,
                 velocity: s.relative_velocity,
-                position_error: pair_p,
-                velocity_error: pair_v,
+                position_error: pair.position,
+                velocity_error: pair.velocity,
             };
-            non_finite |= !self.add(&reading, p.safety_distance, true, &nominal, &mut built, &mut dropped);
+            tally.non_finite |=
+                !self.add(&reading, p.safety_distance, true, nominal, &mut tally.built, &mut tally.dropped);
         }
         for r in obs.received {
             let m = &r.message;
@@ -314,35 +333,60 @@ impl<T: Real, const M: usize> CbfFilter<T, M> {
             let reading = RelativeReading {
                 position: own.position - (m.position + m.velocity * age),
                 velocity: own.velocity - m.velocity,
-                position_error: a_max * age * age * cst(0.5) + pair_p,
-                velocity_error: a_max * age + pair_v,
+                position_error: a_max * age * age * cst(0.5) + pair.position,
+                velocity_error: a_max * age + pair.velocity,
             };
-            non_finite |= !self.add(&reading, p.safety_distance, true, &nominal, &mut built, &mut dropped);
+            tally.non_finite |=
+                !self.add(&reading, p.safety_distance, true, nominal, &mut tally.built, &mut tally.dropped);
         }
+    }
+
+    /// The barriers of the obstacles' closest surface points (static: relative position
+    /// `distance n`, velocity `v_i`); `solo` is the own margin.
+    #[inline]
+    fn add_obstacles(
+        &mut self,
+        obs: &Observation<'_, T>,
+        nominal: &Vec3<T>,
+        solo: OwnMotionMargin<T>,
+        tally: &mut BarrierTally,
+    ) {
+        let p = self.params;
         for o in obs.obstacles {
             if !(o.distance.is_finite() && is_finite3(&o.normal)) {
-                non_finite = true;
+                tally.non_finite = true;
                 continue;
             }
-            // the closest surface point is static: relative position `distance n`, velocity `v_i`
             let nn = o.normal.norm();
             if !nn.is_finite() || nn <= T::default_epsilon() {
-                non_finite = true;
+                tally.non_finite = true;
                 continue;
             }
             // at or inside the surface: the barrier is evaluated at a tiny distance along the normal
-            let tiny = p.obstacle_clearance * cst(1e-3) + T::default_epsilon();
+            let tiny = p.obstacle_clearance * cst(SURFACE_DISTANCE_FLOOR) + T::default_epsilon();
             let r = o.distance.max(tiny);
             let reading = RelativeReading {
                 position: o.normal * (r / nn),
-                velocity: own.velocity,
-                position_error: r - o.distance + own_p,
-                velocity_error: own_v,
+                velocity: obs.own.velocity,
+                position_error: r - o.distance + solo.position,
+                velocity_error: solo.velocity,
             };
-            non_finite |= !self.add(&reading, p.obstacle_clearance, false, &nominal, &mut built, &mut dropped);
+            tally.non_finite |=
+                !self.add(&reading, p.obstacle_clearance, false, nominal, &mut tally.built, &mut tally.dropped);
         }
-        let min_barrier = self.barriers().iter().fold(T::max_value().unwrap_or(T::one()), |m, b| m.min(b.barrier));
+    }
 
+    /// The barriers' bit mask of `active_mask` (the first 63 barriers).
+    #[inline]
+    fn barrier_mask(&self, active_mask: u64) -> u64 {
+        active_mask & ((1u64 << self.len.min(63)) - 1)
+    }
+
+    /// The hard QP over the kept barriers and `bound`, then the fallback when it fails.
+    #[inline]
+    fn solve(&self, nominal: Vec3<T>, bound: &InputPolytope<T>, tally: &BarrierTally, v: &Vec3<T>) -> SafetyCommand<T> {
+        let p = self.params;
+        let min_barrier = self.barriers().iter().fold(T::max_value().unwrap_or(T::one()), |m, b| m.min(b.barrier));
         // hard QP: barriers, then the box
         let mut set = HalfSpaces::<T, M>::new(3);
         for b in &self.barriers[..self.len] {
@@ -356,11 +400,11 @@ impl<T: Real, const M: usize> CbfFilter<T, M> {
             nominal,
             status: SafetyStatus::Nominal,
             infeasible: false,
-            non_finite_input: non_finite,
-            barriers: built,
-            dropped,
+            non_finite_input: tally.non_finite,
+            barriers: tally.built,
+            dropped: tally.dropped,
             active: hard.active as u16,
-            active_mask: hard.active_mask & ((1u64 << self.len.min(63)) - 1),
+            active_mask: self.barrier_mask(hard.active_mask),
             slack: T::zero(),
             min_barrier,
             iterations: hard.iterations,
@@ -376,8 +420,22 @@ impl<T: Real, const M: usize> CbfFilter<T, M> {
         }
         out.infeasible = hard.status == QpStatus::Infeasible;
         if p.fallback == InfeasibleFallback::Brake {
-            return SafetyCommand { iterations: hard.iterations, ..self.brake_with(out, &own.velocity, bound) };
+            return SafetyCommand { iterations: hard.iterations, ..self.brake_with(out, v, bound) };
         }
+        self.slack_fallback(out, &x0, bound, v)
+    }
+
+    /// The slack fallback after a failed hard QP (`out` its result): the barriers relaxed by one
+    /// common slack, else maximum braking.
+    #[inline]
+    fn slack_fallback(
+        &self,
+        mut out: SafetyCommand<T>,
+        x0: &[T; MAX_VARS],
+        bound: &InputPolytope<T>,
+        v: &Vec3<T>,
+    ) -> SafetyCommand<T> {
+        let p = self.params;
         // slack QP in (a, sigma), sigma = sqrt(w) delta: barrier rows a^T x - sigma / sqrt(w) <= b
         let inv_sqrt_w = T::one() / p.slack_weight.sqrt();
         let mut relaxed = HalfSpaces::<T, M>::new(4);
@@ -386,17 +444,17 @@ impl<T: Real, const M: usize> CbfFilter<T, M> {
         }
         push_bound(&mut relaxed, bound, 4);
         relaxed.push(&[T::zero(), T::zero(), T::zero(), -T::one()], T::zero());
-        let soft = relaxed.project(&x0, p.max_iterations);
-        out.iterations = hard.iterations.saturating_add(soft.iterations);
+        let soft = relaxed.project(x0, p.max_iterations);
+        out.iterations = out.iterations.saturating_add(soft.iterations);
         if soft.status == QpStatus::Solved {
             out.status = SafetyStatus::Slack;
             out.acceleration = bound.clamp_aligned(Vec3::new(soft.x[0], soft.x[1], soft.x[2]));
             out.slack = soft.x[3].max(T::zero()) * inv_sqrt_w;
             out.active = soft.active as u16;
-            out.active_mask = soft.active_mask & ((1u64 << self.len.min(63)) - 1);
+            out.active_mask = self.barrier_mask(soft.active_mask);
             return out;
         }
-        self.brake_with(out, &own.velocity, bound)
+        self.brake_with(out, v, bound)
     }
 
     fn brake(&self, nominal: Vec3<T>, v: &Vec3<T>, bound: &InputPolytope<T>, nf: bool, built: u16) -> SafetyCommand<T> {
@@ -434,7 +492,7 @@ impl<T: Real, const M: usize> CbfFilter<T, M> {
             let speed = v.norm();
             let reach = bound.rows().fold(T::one(), |r, (_, c)| r + c.abs());
             let far = if speed.is_finite() && speed > T::default_epsilon() {
-                -*v * (reach * cst(10.0) / speed)
+                -*v * (reach * cst(BRAKING_TARGET_REACH) / speed)
             } else {
                 Vec3::zeros()
             };
@@ -451,6 +509,24 @@ impl<T: Real, const M: usize> CbfFilter<T, M> {
         out.active_mask = 0;
         out
     }
+}
+
+/// The distance at which an obstacle's barrier is evaluated when the drone is at or inside its
+/// surface, as a share of the clearance.
+const SURFACE_DISTANCE_FLOOR: f64 = 1e-3;
+
+/// How far beyond the input polytope's reach the braking target lies, against the velocity.
+const BRAKING_TARGET_REACH: f64 = 10.0;
+
+/// What building one tick's barriers counted.
+#[derive(Clone, Copy, Debug)]
+struct BarrierTally {
+    /// barriers built
+    built: u16,
+    /// barriers left out for lack of room
+    dropped: u16,
+    /// some input was not finite and was left out
+    non_finite: bool,
 }
 
 /// Appends the input bound's rows to `set` (variables beyond the first three are zero in them).
