@@ -137,6 +137,19 @@ impl<T: Real, const M: usize> HalfSpaces<T, M> {
     }
 }
 
+/// The directions of one step toward a violated constraint.
+#[derive(Clone, Copy, Debug)]
+struct StepDirections<T: Real> {
+    /// the constraint's normal `n_p = -a_p`
+    normal: [T; MAX_VARS],
+    /// `J^T n_p`
+    d: [T; MAX_VARS],
+    /// primal direction `z = J_2 d_2`
+    primal: [T; MAX_VARS],
+    /// dual direction `r = R^-1 d_1`
+    dual: [T; MAX_VARS],
+}
+
 /// Working state of one solve (all on the stack).
 struct Solver<'a, T: Real, const M: usize> {
     set: &'a HalfSpaces<T, M>,
@@ -200,21 +213,9 @@ impl<'a, T: Real, const M: usize> Solver<'a, T, M> {
         let mut iterations: u16 = 0;
         loop {
             // step 1: the most violated inactive constraint
-            let mut p = usize::MAX;
-            let mut worst = self.tol;
-            for c in 0..self.set.len {
-                if self.is_active(c) {
-                    continue;
-                }
-                let s = self.set.residual(c, &self.x);
-                if s > worst {
-                    worst = s;
-                    p = c;
-                }
-            }
-            if p == usize::MAX {
+            let Some(p) = self.most_violated() else {
                 return self.solution(QpStatus::Solved, iterations);
-            }
+            };
             // step 2: move towards satisfying p, dropping blocking constraints
             let mut u_p = T::zero();
             loop {
@@ -222,81 +223,122 @@ impl<'a, T: Real, const M: usize> Solver<'a, T, M> {
                     return self.solution(QpStatus::IterationLimit, iterations);
                 }
                 iterations += 1;
-                // constraints here are `-a^T x >= -b`: normal n_p = -a_p
-                let mut np = [T::zero(); MAX_VARS];
-                for (k, v) in np.iter_mut().enumerate().take(self.n) {
-                    *v = -self.set.normals[p][k];
-                }
-                let mut d = [T::zero(); MAX_VARS];
-                for (k, dk) in d.iter_mut().enumerate().take(self.n) {
-                    for (i, npi) in np.iter().enumerate().take(self.n) {
-                        *dk += self.j[i][k] * *npi;
-                    }
-                }
-                // primal direction z = J2 d2, dual direction r = R^-1 d1
-                let mut z = [T::zero(); MAX_VARS];
-                for k in self.q..self.n {
-                    for (i, zi) in z.iter_mut().enumerate().take(self.n) {
-                        *zi += self.j[i][k] * d[k];
-                    }
-                }
-                let mut rdir = [T::zero(); MAX_VARS];
-                for row in (0..self.q).rev() {
-                    let mut s = d[row];
-                    for col in row + 1..self.q {
-                        s -= self.r[row][col] * rdir[col];
-                    }
-                    rdir[row] = s / self.r[row][row];
-                }
-                // partial (dual) step: the first active multiplier to reach zero
-                let mut t1 = T::zero();
-                let mut drop = usize::MAX;
-                for k in 0..self.q {
-                    if rdir[k] > T::zero() {
-                        let t = self.u[k] / rdir[k];
-                        if drop == usize::MAX || t < t1 {
-                            t1 = t;
-                            drop = k;
-                        }
-                    }
-                }
-                // full (primal) step: the length that makes p hold with equality
-                let mut zn = T::zero();
-                let mut zz = T::zero();
-                for k in 0..self.n {
-                    zn += z[k] * np[k];
-                    zz += z[k] * z[k];
-                }
-                let violation = self.set.residual(p, &self.x);
-                let full = zz > self.tol * self.tol && zn > T::zero();
-                let t2 = if full { violation / zn } else { T::zero() };
-                if !full && drop == usize::MAX {
-                    return self.solution(QpStatus::Infeasible, iterations);
-                }
-                if !full {
+                let dir = self.directions(p);
+                let blocking = self.blocking(&dir.dual);
+                let Some(t2) = self.full_step(p, &dir) else {
+                    // no primal step: drop the blocking constraint, or p cannot be reached
+                    let Some((drop, t1)) = blocking else {
+                        return self.solution(QpStatus::Infeasible, iterations);
+                    };
                     for k in 0..self.q {
-                        self.u[k] -= t1 * rdir[k];
+                        self.u[k] -= t1 * dir.dual[k];
                     }
                     u_p += t1;
                     self.drop_active(drop);
                     continue;
-                }
-                let take_full = drop == usize::MAX || t2 <= t1;
-                let t = if take_full { t2 } else { t1 };
+                };
+                // the full step unless a multiplier reaches zero first
+                let (drop, t) = match blocking {
+                    Some((_, t1)) if t2 <= t1 => (None, t2),
+                    Some((drop, t1)) => (Some(drop), t1),
+                    None => (None, t2),
+                };
                 for k in 0..self.n {
-                    self.x[k] += t * z[k];
+                    self.x[k] += t * dir.primal[k];
                 }
                 for k in 0..self.q {
-                    self.u[k] -= t * rdir[k];
+                    self.u[k] -= t * dir.dual[k];
                 }
                 u_p += t;
-                if take_full {
-                    self.add_active(p, u_p, d);
-                    break;
+                match drop {
+                    None => {
+                        self.add_active(p, u_p, dir.d);
+                        break;
+                    }
+                    Some(drop) => self.drop_active(drop),
                 }
-                self.drop_active(drop);
             }
         }
+    }
+
+    /// The inactive constraint violated the most beyond the tolerance (step 1).
+    #[inline]
+    fn most_violated(&self) -> Option<usize> {
+        let mut p = None;
+        let mut worst = self.tol;
+        for c in 0..self.set.len {
+            if self.is_active(c) {
+                continue;
+            }
+            let s = self.set.residual(c, &self.x);
+            if s > worst {
+                worst = s;
+                p = Some(c);
+            }
+        }
+        p
+    }
+
+    /// The step directions toward satisfying constraint `p` (step 2(a)).
+    #[inline]
+    fn directions(&self, p: usize) -> StepDirections<T> {
+        // constraints here are `-a^T x >= -b`: normal n_p = -a_p
+        let mut normal = [T::zero(); MAX_VARS];
+        for (k, v) in normal.iter_mut().enumerate().take(self.n) {
+            *v = -self.set.normals[p][k];
+        }
+        let mut d = [T::zero(); MAX_VARS];
+        for (k, dk) in d.iter_mut().enumerate().take(self.n) {
+            for (i, npi) in normal.iter().enumerate().take(self.n) {
+                *dk += self.j[i][k] * *npi;
+            }
+        }
+        // primal direction z = J2 d2, dual direction r = R^-1 d1
+        let mut primal = [T::zero(); MAX_VARS];
+        for k in self.q..self.n {
+            for (i, zi) in primal.iter_mut().enumerate().take(self.n) {
+                *zi += self.j[i][k] * d[k];
+            }
+        }
+        let mut dual = [T::zero(); MAX_VARS];
+        for row in (0..self.q).rev() {
+            let mut s = d[row];
+            for col in row + 1..self.q {
+                s -= self.r[row][col] * dual[col];
+            }
+            dual[row] = s / self.r[row][row];
+        }
+        StepDirections { normal, d, primal, dual }
+    }
+
+    /// The partial (dual) step: the first active multiplier to reach zero along `dual`, with
+    /// the step length that zeroes it.
+    #[inline]
+    fn blocking(&self, dual: &[T; MAX_VARS]) -> Option<(usize, T)> {
+        let mut first: Option<(usize, T)> = None;
+        for k in 0..self.q {
+            if dual[k] > T::zero() {
+                let t = self.u[k] / dual[k];
+                if first.is_none_or(|(_, t1)| t < t1) {
+                    first = Some((k, t));
+                }
+            }
+        }
+        first
+    }
+
+    /// The full (primal) step: the length that makes `p` hold with equality, when the primal
+    /// direction is not (numerically) zero and reduces its violation.
+    #[inline]
+    fn full_step(&self, p: usize, dir: &StepDirections<T>) -> Option<T> {
+        let mut zn = T::zero();
+        let mut zz = T::zero();
+        for k in 0..self.n {
+            zn += dir.primal[k] * dir.normal[k];
+            zz += dir.primal[k] * dir.primal[k];
+        }
+        let violation = self.set.residual(p, &self.x);
+        (zz > self.tol * self.tol && zn > T::zero()).then(|| violation / zn)
     }
 
     /// Appends constraint `c` with multiplier `u`; `d = J^T n_c`.
