@@ -170,6 +170,25 @@ impl Chart {
 
     /// The chart as an `<svg>` element (with `id`).
     pub fn to_svg(&self, id: &str) -> String {
+        let frame = self.frame();
+        let mut s = String::new();
+        self.write_header(&mut s, id);
+        self.write_axes(&mut s, &frame);
+        let (pw, ph) = (frame.pw, frame.ph);
+        let _ =
+            write!(s, r#"<clipPath id="{id}-clip"><rect x="{LEFT}" y="{TOP}" width="{pw}" height="{ph}"/></clipPath>"#);
+        let _ = write!(s, r#"<g clip-path="url(#{id}-clip)">"#);
+        self.write_bands(&mut s, &frame);
+        self.write_references(&mut s, &frame);
+        self.write_series(&mut s, &frame);
+        let _ = write!(s, "</g>");
+        self.write_legend(&mut s, &frame);
+        s.push_str("</svg>");
+        s
+    }
+
+    /// The plot's data window and size, widened on one axis for `equal_aspect`.
+    fn frame(&self) -> Frame {
         let (mut x0, mut x1, mut y0, mut y1) = self.range();
         let (pw, ph) = (WIDTH - LEFT - RIGHT, HEIGHT - TOP - BOTTOM);
         if self.equal_aspect {
@@ -182,9 +201,11 @@ impl Chart {
                 (x0, x1) = (c - sy * pw / 2.0, c + sy * pw / 2.0);
             }
         }
-        let px = |x: f64| LEFT + (x - x0) / (x1 - x0) * pw;
-        let py = |y: f64| TOP + ph - (y - y0) / (y1 - y0) * ph;
-        let mut s = String::new();
+        Frame { x0, x1, y0, y1, pw, ph }
+    }
+
+    /// The `<svg>` opening, the background, the title, the caption and the note.
+    fn write_header(&self, s: &mut String, id: &str) {
         let _ = write!(
             s,
             r#"<svg xmlns="http://www.w3.org/2000/svg" id="{id}" class="figure" width="{WIDTH}" height="{HEIGHT}" viewBox="0 0 {WIDTH} {HEIGHT}" font-family="sans-serif" font-size="12">"#
@@ -204,9 +225,13 @@ impl Chart {
             let _ =
                 write!(s, r##"<text x="{}" y="36" font-size="11" fill="#555">{}</text>"##, LEFT, escape(&self.note));
         }
-        // grid and ticks
-        for t in ticks(x0, x1, 6) {
-            let x = px(t);
+    }
+
+    /// The grid, the tick labels, the plot's border and the axis labels.
+    fn write_axes(&self, s: &mut String, f: &Frame) {
+        let (pw, ph) = (f.pw, f.ph);
+        for t in ticks(f.x0, f.x1, 6) {
+            let x = f.px(t);
             let _ = write!(s, r##"<line x1="{x:.1}" y1="{TOP}" x2="{x:.1}" y2="{:.1}" stroke="#e5e5e5"/>"##, TOP + ph);
             let _ = write!(
                 s,
@@ -215,9 +240,9 @@ impl Chart {
                 format_tick(t)
             );
         }
-        let y_ticks = if self.log_y { log_ticks(y0, y1) } else { ticks(y0, y1, 6) };
+        let y_ticks = if self.log_y { log_ticks(f.y0, f.y1) } else { ticks(f.y0, f.y1, 6) };
         for t in y_ticks {
-            let y = py(t);
+            let y = f.py(t);
             let _ =
                 write!(s, r##"<line x1="{LEFT}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}" stroke="#e5e5e5"/>"##, LEFT + pw);
             let label = if self.log_y { format_tick(10f64.powf(t)) } else { format_tick(t) };
@@ -238,15 +263,16 @@ impl Chart {
             TOP + ph / 2.0,
             escape(&self.y_label)
         );
-        let _ =
-            write!(s, r#"<clipPath id="{id}-clip"><rect x="{LEFT}" y="{TOP}" width="{pw}" height="{ph}"/></clipPath>"#);
-        let _ = write!(s, r#"<g clip-path="url(#{id}-clip)">"#);
+    }
+
+    /// The bands, each a closed path along its upper curve and back along its lower one.
+    fn write_bands(&self, s: &mut String, f: &Frame) {
         for b in &self.bands {
             let mut d = String::new();
             let upper: Vec<(f64, f64)> =
-                b.x.iter().zip(&b.upper).filter_map(|(&x, &y)| Some((px(x), py(self.y_value(y)?)))).collect();
+                b.x.iter().zip(&b.upper).filter_map(|(&x, &y)| Some((f.px(x), f.py(self.y_value(y)?)))).collect();
             let lower: Vec<(f64, f64)> =
-                b.x.iter().zip(&b.lower).filter_map(|(&x, &y)| Some((px(x), py(self.y_value(y)?)))).collect();
+                b.x.iter().zip(&b.lower).filter_map(|(&x, &y)| Some((f.px(x), f.py(self.y_value(y)?)))).collect();
             for (k, (x, y)) in upper.iter().chain(lower.iter().rev()).enumerate() {
                 let _ = write!(d, "{}{x:.1},{y:.1}", if k == 0 { "M" } else { "L" });
             }
@@ -254,18 +280,26 @@ impl Chart {
                 let _ = write!(s, r#"<path d="{d}Z" fill="{}" fill-opacity="0.25" stroke="none"/>"#, b.color);
             }
         }
+    }
+
+    /// The horizontal reference lines, dashed black.
+    fn write_references(&self, s: &mut String, f: &Frame) {
         for r in &self.references {
             if let Some(v) = self.y_value(r.y) {
-                let y = py(v);
+                let y = f.py(v);
                 let _ = write!(
                     s,
                     r##"<line x1="{LEFT}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}" stroke="#000" stroke-width="1.2" stroke-dasharray="6 3"/>"##,
-                    LEFT + pw
+                    LEFT + f.pw
                 );
             }
         }
+    }
+
+    /// The lines.
+    fn write_series(&self, s: &mut String, f: &Frame) {
         for series in &self.series {
-            let d = path(&series.points, |x, y| Some((px(x), py(self.y_value(y)?))));
+            let d = path(&series.points, |x, y| Some((f.px(x), f.py(self.y_value(y)?))));
             if !d.is_empty() {
                 let dash = if series.dashed { r#" stroke-dasharray="5 3""# } else { "" };
                 let _ = write!(
@@ -275,21 +309,29 @@ impl Chart {
                 );
             }
         }
-        let _ = write!(s, "</g>");
-        // legend
+    }
+
+    /// The legend right of the plot: bands, named lines, then references, at most
+    /// `LEGEND_ENTRIES` of them and a count of the rest.
+    fn write_legend(&self, s: &mut String, f: &Frame) {
         let mut ly = TOP + 8.0;
-        let lx = LEFT + pw + 12.0;
-        let mut entries: Vec<(String, String, bool, bool)> = Vec::new();
+        let lx = LEFT + f.pw + 12.0;
+        let mut entries: Vec<LegendEntry> = Vec::new();
         for b in self.bands.iter().filter(|b| !b.name.is_empty()) {
-            entries.push((b.name.clone(), b.color.clone(), false, true));
+            entries.push(LegendEntry { name: b.name.clone(), color: b.color.clone(), dashed: false, band: true });
         }
         for series in self.series.iter().filter(|s| !s.name.is_empty()) {
-            entries.push((series.name.clone(), series.color.clone(), series.dashed, false));
+            entries.push(LegendEntry {
+                name: series.name.clone(),
+                color: series.color.clone(),
+                dashed: series.dashed,
+                band: false,
+            });
         }
         for r in &self.references {
-            entries.push((r.label.clone(), "#000".into(), true, false));
+            entries.push(LegendEntry { name: r.label.clone(), color: "#000".into(), dashed: true, band: false });
         }
-        for (name, color, dashed, band) in entries.iter().take(16) {
+        for LegendEntry { name, color, dashed, band } in entries.iter().take(LEGEND_ENTRIES) {
             if *band {
                 let _ = write!(
                     s,
@@ -306,15 +348,53 @@ impl Chart {
             }
             let _ =
                 write!(s, r#"<text x="{:.1}" y="{:.1}" font-size="11">{}</text>"#, lx + 24.0, ly + 4.0, escape(name));
-            ly += 16.0;
+            ly += LEGEND_LINE;
         }
-        if entries.len() > 16 {
-            let _ =
-                write!(s, r#"<text x="{lx}" y="{:.1}" font-size="11">… {} more</text>"#, ly + 4.0, entries.len() - 16);
+        if entries.len() > LEGEND_ENTRIES {
+            let _ = write!(
+                s,
+                r#"<text x="{lx}" y="{:.1}" font-size="11">… {} more</text>"#,
+                ly + 4.0,
+                entries.len() - LEGEND_ENTRIES
+            );
         }
-        s.push_str("</svg>");
-        s
     }
+}
+
+/// Most legend entries drawn (the rest are counted).
+const LEGEND_ENTRIES: usize = 16;
+
+/// Height of one legend entry [px].
+const LEGEND_LINE: f64 = 16.0;
+
+/// The data window `[x0, x1] x [y0, y1]` (log10 on a log axis) and the plot's size `pw x ph` [px].
+struct Frame {
+    x0: f64,
+    x1: f64,
+    y0: f64,
+    y1: f64,
+    pw: f64,
+    ph: f64,
+}
+
+impl Frame {
+    /// The pixel column of `x`.
+    fn px(&self, x: f64) -> f64 {
+        LEFT + (x - self.x0) / (self.x1 - self.x0) * self.pw
+    }
+
+    /// The pixel row of `y` (in plot coordinates).
+    fn py(&self, y: f64) -> f64 {
+        TOP + self.ph - (y - self.y0) / (self.y1 - self.y0) * self.ph
+    }
+}
+
+/// One legend line: a band's swatch or a line's stroke, with its name.
+struct LegendEntry {
+    name: String,
+    color: String,
+    dashed: bool,
+    band: bool,
 }
 
 /// An SVG path through the finite points; a non-finite point starts a new piece.
