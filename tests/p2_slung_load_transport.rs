@@ -200,6 +200,6 @@ fn the_report_shows_the_p2_figures() {
     let dir = common::temp_dir("p2-report");
     common::run(s, Some(dir.join("run.mcap")));
     let log = formation_sim::record::RunLog::read(&dir.join("run.mcap")).expect("reads the log");
-    let ids: Vec<&str> = formation_sim::report::p2_figures::p2_figures(&log).iter().map(|f| f.id).collect();
+    let ids: Vec<&str> = formation_sim::report::slung_load_figures::figures(&log).iter().map(|f| f.id).collect();
     assert_eq!(ids, common::P2_FIGURES);
 }

@@ -3,13 +3,13 @@
 
 pub mod compare_page;
 pub mod figures;
-pub mod p1_figures;
-pub mod p2_figures;
-pub mod p3_figures;
-pub mod p4_figures;
+pub mod kinematic_formation_figures;
 pub mod page;
 pub mod paper_figures;
+pub mod setpoint_tracking_figures;
+pub mod slung_load_figures;
 pub mod svg_chart;
+pub mod target_fencing_figures;
 
 use std::path::{Path, PathBuf};
 

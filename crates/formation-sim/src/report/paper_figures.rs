@@ -1,8 +1,9 @@
 //! The hook that picks a paper's own figures for a run: one line per paper, chosen by the
-//! run's controller. A new paper adds its `pN_figures.rs` and appends one line to [`PAPERS`].
+//! run's controller. A new paper adds a module of its figures, named for what they draw, and
+//! appends one line to [`PAPERS`].
 
 use super::figures::Figure;
-use super::{p1_figures, p2_figures, p3_figures, p4_figures};
+use super::{kinematic_formation_figures, setpoint_tracking_figures, slung_load_figures, target_fencing_figures};
 use crate::record::RunLog;
 use crate::scenario::Scenario;
 
@@ -12,10 +13,10 @@ pub type PaperFigures = fn(&RunLog, Option<&Scenario>) -> Vec<Figure>;
 /// Controller names (as in `[controller.<name>]`) and the figures of their paper.
 /// Append new papers at the end.
 pub const PAPERS: &[(&[&str], PaperFigures)] = &[
-    (&["pbsmc", "consensus_formation", "improved_smc", "dmpc"], p1_figures::figures),
-    (&["cascade_pid", "delay_synchronization"], p4_figures::figures),
-    (&["slung_load_transport"], |log, _| p2_figures::p2_figures(log)),
-    (&["target_fencing"], p3_figures::figures),
+    (&["pbsmc", "consensus_formation", "improved_smc", "dmpc"], kinematic_formation_figures::figures),
+    (&["cascade_pid", "delay_synchronization"], setpoint_tracking_figures::figures),
+    (&["slung_load_transport"], |log, _| slung_load_figures::figures(log)),
+    (&["target_fencing"], target_fencing_figures::figures),
 ];
 
 /// The paper figures of the run recorded in `log` (none when its controller is of no listed paper).

@@ -200,7 +200,7 @@ fn disturbance_parts(log: &RunLog) -> Option<Figure> {
 }
 
 /// P2's figures of a run (none of a figure whose data the log does not carry).
-pub fn p2_figures(log: &RunLog) -> Vec<Figure> {
+pub fn figures(log: &RunLog) -> Vec<Figure> {
     [
         load_paths(log, "p2-load-3d", ISOMETRIC),
         load_paths(log, "p2-load-top", TOP),
