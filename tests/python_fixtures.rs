@@ -248,7 +248,8 @@ fn range_weight_case() -> Value {
     json!({ "sensing_range": sensing_range, "decay_rate": decay_rate, "cases": cases })
 }
 
-/// The P2 and P3 blocks bound in `python/src/blocks_p2_p3.rs`.
+/// The P2 and P3 blocks bound in `python/src/` (`estimator_blocks.rs`, `potential_blocks.rs`,
+/// `performance_blocks.rs`).
 fn fixtures_p2_p3() -> Value {
     json!({
         "fixed_time_differentiator": differentiator_case(),

@@ -5,21 +5,13 @@
 use formation_core::observer::{EsoGainForm, EsoParams};
 use formation_core::potential::BarrierParams;
 use formation_core::saturation::AntiWindupParams;
-use formation_core::{Message, ParamError, Received, Vec3};
+use formation_core::{Message, Received, Vec3};
 use numpy::PyArray1;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
-use crate::convert::vec3;
-use crate::errors::ParameterError;
-
-fn param_error(e: ParamError) -> PyErr {
-    ParameterError::new_err(e.to_string())
-}
-
-fn array<'py>(py: Python<'py>, v: &Vec3<f64>) -> Bound<'py, PyArray1<f64>> {
-    PyArray1::from_slice(py, v.as_slice())
-}
+use crate::convert::{array, vec3};
+use crate::errors::{ParameterError, param_error};
 
 /// P0's extended state observer of position, velocity and force disturbance of one drone.
 ///

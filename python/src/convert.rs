@@ -1,6 +1,7 @@
-//! Python objects to and from TOML values, and 3-vectors from Python sequences.
+//! Python objects to and from TOML values, and 3-vectors from and to Python sequences.
 
 use formation_core::Vec3;
+use numpy::PyArray1;
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
@@ -96,4 +97,23 @@ pub fn vec3(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vec3<f64>> {
         [x, y, z] => Ok(Vec3::new(*x, *y, *z)),
         _ => Err(PyValueError::new_err(format!("`{name}` must have 3 components, not {}", v.len()))),
     }
+}
+
+/// A 3-vector as a numpy array.
+pub fn array<'py>(py: Python<'py>, v: &Vec3<f64>) -> Bound<'py, PyArray1<f64>> {
+    PyArray1::from_slice(py, v.as_slice())
+}
+
+/// `(x, y, z)` as a 3-array.
+pub fn triple(t: (f64, f64, f64)) -> [f64; 3] {
+    [t.0, t.1, t.2]
+}
+
+/// Rows of a `(K, 3)` sequence as 3-vectors, named `name[j]` in errors.
+pub fn rows(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vec<Vec3<f64>>> {
+    obj.try_iter()
+        .map_err(|_| PyValueError::new_err(format!("`{name}` must be a (K, 3) sequence")))?
+        .enumerate()
+        .map(|(j, row)| vec3(&row?, &format!("{name}[{j}]")))
+        .collect()
 }

@@ -66,3 +66,8 @@ pub fn sim_error(py: Python<'_>, e: &formation_sim::SimError) -> PyErr {
         _ => SimulationError::new_err(e.to_string()),
     }
 }
+
+/// A block's refused parameter as `ParameterError`.
+pub fn param_error(e: formation_core::ParamError) -> PyErr {
+    ParameterError::new_err(e.to_string())
+}

@@ -7,10 +7,12 @@
 use pyo3::prelude::*;
 
 mod blocks;
-mod blocks_p2_p3;
 mod convert;
 mod errors;
+mod estimator_blocks;
 mod log;
+mod performance_blocks;
+mod potential_blocks;
 mod scenario;
 mod sim;
 
@@ -40,13 +42,13 @@ fn _formation(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(blocks::saturate_norm, m)?)?;
     m.add_function(wrap_pyfunction!(blocks::velocity_consensus, m)?)?;
     m.add_function(wrap_pyfunction!(log::read_log, m)?)?;
-    m.add_class::<blocks_p2_p3::FixedTimeDifferentiator>()?;
-    m.add_class::<blocks_p2_p3::CollisionConnectivity>()?;
-    m.add_class::<blocks_p2_p3::ObstaclePotential>()?;
-    m.add_class::<blocks_p2_p3::RangeWeight>()?;
-    m.add_class::<blocks_p2_p3::DisturbanceObserver>()?;
-    m.add_class::<blocks_p2_p3::PerformanceEnvelope>()?;
-    m.add_function(wrap_pyfunction!(blocks_p2_p3::transform_error, m)?)?;
-    m.add_class::<blocks_p2_p3::AuxiliarySystem>()?;
+    m.add_class::<estimator_blocks::FixedTimeDifferentiator>()?;
+    m.add_class::<potential_blocks::CollisionConnectivity>()?;
+    m.add_class::<potential_blocks::ObstaclePotential>()?;
+    m.add_class::<potential_blocks::RangeWeight>()?;
+    m.add_class::<estimator_blocks::DisturbanceObserver>()?;
+    m.add_class::<performance_blocks::PerformanceEnvelope>()?;
+    m.add_function(wrap_pyfunction!(performance_blocks::transform_error, m)?)?;
+    m.add_class::<performance_blocks::AuxiliarySystem>()?;
     Ok(())
 }
