@@ -75,31 +75,7 @@ fn read(path: &PathBuf) -> Result<Log, String> {
         let bad = |what: &str| format!("{where_}: {topic} at {} ns: {what}", message.log_time);
         match topic {
             "/meta" => log.meta = Some(value.to_string()),
-            "/payload" => {
-                let tensions = value.get("tensions").and_then(Value::as_array).map_or(&[][..], Vec::as_slice);
-                let slack = value.get("slack").and_then(Value::as_array).map_or(&[][..], Vec::as_slice);
-                if log.payload_times.is_empty() {
-                    log.cables = tensions.len();
-                }
-                if tensions.len() != log.cables || slack.len() != log.cables {
-                    return Err(bad(&format!("`tensions` and `slack` are not {} cables", log.cables)));
-                }
-                log.payload_times.push(value.get("time").map_or(f64::NAN, number));
-                for (k, name) in ["load_position", "load_reference"].iter().enumerate() {
-                    match value.get(*name) {
-                        // a controller without a load reference: NaN rows
-                        None if k == 1 => log.load[k].extend([f64::NAN; 3]),
-                        v => {
-                            let row = v.map(|r| Value::Array(vec![r.clone()]));
-                            if !push_rows(&mut log.load[k], row.as_ref(), 1) {
-                                return Err(bad(&format!("`{name}` is not [x, y, z]")));
-                            }
-                        }
-                    }
-                }
-                log.tensions.extend(tensions.iter().map(number));
-                log.slack.extend(slack.iter().map(|s| s.as_bool().unwrap_or(false)));
-            }
+            "/payload" => log.push_payload(&value).map_err(|what| bad(&what))?,
             "/metrics" => {
                 log.metric_times.push(value.get("time").map_or(f64::NAN, number));
                 for (k, name) in METRICS.iter().enumerate() {
@@ -107,35 +83,8 @@ fn read(path: &PathBuf) -> Result<Log, String> {
                 }
             }
             _ => {
-                let n = value.get("positions").and_then(Value::as_array).map_or(0, Vec::len);
-                let terms = value.get("terms").and_then(Value::as_object);
-                if first {
-                    log.agents = n;
-                    log.term_names = terms.map(|t| t.keys().cloned().collect()).unwrap_or_default();
-                    log.terms = vec![Vec::new(); log.term_names.len()];
-                    first = false;
-                } else if n != log.agents {
-                    return Err(bad(&format!("{n} agents, the first frame had {}", log.agents)));
-                }
-                log.times.push(value.get("time").map_or(f64::NAN, number));
-                for (k, name) in ROWS.iter().enumerate() {
-                    if !push_rows(&mut log.rows[k], value.get(*name), n) {
-                        return Err(bad(&format!("`{name}` is not {n} rows of 3 numbers")));
-                    }
-                }
-                if !push_rows(&mut log.estimates, value.get("disturbance_estimates"), n) {
-                    return Err(bad(&format!("`disturbance_estimates` is not {n} rows")));
-                }
-                for (k, name) in FLAGS.iter().enumerate() {
-                    let flags = value.get(*name).and_then(Value::as_array).filter(|f| f.len() == n);
-                    let Some(flags) = flags else { return Err(bad(&format!("`{name}` is not {n} booleans"))) };
-                    log.flags[k].extend(flags.iter().map(|f| f.as_bool().unwrap_or(false)));
-                }
-                for (k, name) in log.term_names.iter().enumerate() {
-                    if !push_rows(&mut log.terms[k], terms.and_then(|t| t.get(name)), n) {
-                        return Err(bad(&format!("term `{name}` is not {n} rows")));
-                    }
-                }
+                log.push_state(&value, first).map_err(|what| bad(&what))?;
+                first = false;
             }
         }
     }
@@ -143,6 +92,70 @@ fn read(path: &PathBuf) -> Result<Log, String> {
         return Err(format!("{where_}: no /swarm/state message: not a formation recording"));
     }
     Ok(log)
+}
+
+impl Log {
+    /// Appends one `/payload` message; `Err` says what is wrong with it.
+    fn push_payload(&mut self, value: &Value) -> Result<(), String> {
+        let tensions = value.get("tensions").and_then(Value::as_array).map_or(&[][..], Vec::as_slice);
+        let slack = value.get("slack").and_then(Value::as_array).map_or(&[][..], Vec::as_slice);
+        if self.payload_times.is_empty() {
+            self.cables = tensions.len();
+        }
+        if tensions.len() != self.cables || slack.len() != self.cables {
+            return Err(format!("`tensions` and `slack` are not {} cables", self.cables));
+        }
+        self.payload_times.push(value.get("time").map_or(f64::NAN, number));
+        for (k, name) in ["load_position", "load_reference"].iter().enumerate() {
+            match value.get(*name) {
+                // a controller without a load reference: NaN rows
+                None if k == 1 => self.load[k].extend([f64::NAN; 3]),
+                v => {
+                    let row = v.map(|r| Value::Array(vec![r.clone()]));
+                    if !push_rows(&mut self.load[k], row.as_ref(), 1) {
+                        return Err(format!("`{name}` is not [x, y, z]"));
+                    }
+                }
+            }
+        }
+        self.tensions.extend(tensions.iter().map(number));
+        self.slack.extend(slack.iter().map(|s| s.as_bool().unwrap_or(false)));
+        Ok(())
+    }
+
+    /// Appends one `/swarm/state` frame (`first`: it sets the agent count and the term names);
+    /// `Err` says what is wrong with it.
+    fn push_state(&mut self, value: &Value, first: bool) -> Result<(), String> {
+        let n = value.get("positions").and_then(Value::as_array).map_or(0, Vec::len);
+        let terms = value.get("terms").and_then(Value::as_object);
+        if first {
+            self.agents = n;
+            self.term_names = terms.map(|t| t.keys().cloned().collect()).unwrap_or_default();
+            self.terms = vec![Vec::new(); self.term_names.len()];
+        } else if n != self.agents {
+            return Err(format!("{n} agents, the first frame had {}", self.agents));
+        }
+        self.times.push(value.get("time").map_or(f64::NAN, number));
+        for (k, name) in ROWS.iter().enumerate() {
+            if !push_rows(&mut self.rows[k], value.get(*name), n) {
+                return Err(format!("`{name}` is not {n} rows of 3 numbers"));
+            }
+        }
+        if !push_rows(&mut self.estimates, value.get("disturbance_estimates"), n) {
+            return Err(format!("`disturbance_estimates` is not {n} rows"));
+        }
+        for (k, name) in FLAGS.iter().enumerate() {
+            let flags = value.get(*name).and_then(Value::as_array).filter(|f| f.len() == n);
+            let Some(flags) = flags else { return Err(format!("`{name}` is not {n} booleans")) };
+            self.flags[k].extend(flags.iter().map(|f| f.as_bool().unwrap_or(false)));
+        }
+        for (k, name) in self.term_names.iter().enumerate() {
+            if !push_rows(&mut self.terms[k], terms.and_then(|t| t.get(name)), n) {
+                return Err(format!("term `{name}` is not {n} rows"));
+            }
+        }
+        Ok(())
+    }
 }
 
 /// Reads a recording of `formation run` (MCAP) into a dict of numpy arrays: `times` (T,),
