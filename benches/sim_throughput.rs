@@ -15,8 +15,11 @@
 use std::time::{Duration, Instant};
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
-use formation_sim::scenario::grid_swarm::GridSwarm;
 use formation_sim::{RunOptions, Simulation};
+use grid_swarm::GridSwarm;
+
+#[path = "../tests/common/grid_swarm.rs"]
+mod grid_swarm;
 
 /// Swarm sizes measured.
 const SIZES: [usize; 4] = [10, 100, 1_000, 10_000];

@@ -1,8 +1,10 @@
 //! Large swarms: the cell grid and the parallel step give the run of the plain
 //! sequential all-pairs loops, bit for bit, whatever the number of threads.
 
+mod common;
+
+use common::grid_swarm::GridSwarm;
 use formation_sim::metrics::closest_pair;
-use formation_sim::scenario::grid_swarm::GridSwarm;
 use formation_sim::{RunOptions, Simulation};
 
 /// A grid swarm of `n` run for `steps` control periods on `threads` threads, with or
@@ -67,4 +69,24 @@ fn the_closest_pair_of_every_step_is_the_all_pairs_one() {
     assert_eq!(min.distance, closest_ever);
     // the drones converge: the closest pair moved off the initial 15 m grid
     assert!(closest_ever < 15.0, "closest approach {closest_ever} m");
+}
+
+#[test]
+fn the_cut_off_is_where_the_barrier_gradient_meets_the_tolerance() {
+    let g = GridSwarm::default();
+    let r = g.sensing_range();
+    let magnitude = |r: f64| 4.0 * r / (r * r - 100.0).powi(3);
+    assert!(magnitude(r) <= 1e-6 && magnitude(r * 0.999) > 1e-6, "r = {r}");
+    // 15 m grid: the 4 lattice and 4 diagonal neighbours (21.2 m) are sensed, the next ring (30 m) not
+    assert!(r > 15.0 * 2f64.sqrt() && r < 30.0);
+}
+
+#[test]
+fn the_grid_swarm_is_a_valid_sparse_scenario() {
+    let s = GridSwarm::of(50).scenario().unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(s.agents.len(), 50);
+    let links = s.network.topology.links(50).expect("valid");
+    // 8 columns: 7 rows of 8 minus 6 = 50 drones; 2 links per lattice edge
+    assert!(links.len() < 4 * 50 && links.len() > 2 * 50);
+    assert!(GridSwarm::of(1).scenario().is_ok());
 }

@@ -2,6 +2,7 @@
 
 #![allow(dead_code)]
 
+pub mod grid_swarm;
 pub mod xml;
 
 use std::path::{Path, PathBuf};

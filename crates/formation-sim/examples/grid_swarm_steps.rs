@@ -5,8 +5,11 @@
 //! final closest pair so that nothing is optimised away; `no-delay` removes the links'
 //! delays (every read is then of the latest broadcast, for cache comparisons).
 
-use formation_sim::scenario::grid_swarm::GridSwarm;
 use formation_sim::{RunOptions, Simulation};
+use grid_swarm::GridSwarm;
+
+#[path = "../../../tests/common/grid_swarm.rs"]
+mod grid_swarm;
 
 fn main() {
     let args: Vec<usize> = std::env::args().skip(1).filter_map(|a| a.parse().ok()).collect();

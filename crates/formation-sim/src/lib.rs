@@ -5,6 +5,10 @@
 //! and MCAP recording. Every drone runs its own `formation-core` controller and sees
 //! only what that drone would: its state, the messages that reached it, its sensors.
 
+// the tests' grid swarm (`scenario::grid_swarm`) names this crate as its users do
+#[cfg(test)]
+extern crate self as formation_sim;
+
 pub mod claims;
 pub mod compare;
 pub mod compare_slung_load;

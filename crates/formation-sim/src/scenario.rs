@@ -4,7 +4,10 @@
 pub mod agents;
 pub mod controller_config;
 pub mod document;
-pub mod grid_swarm;
+/// The grid swarm of the throughput tests and benches, for the simulation's own tests.
+#[cfg(test)]
+#[path = "../../../tests/common/grid_swarm.rs"]
+pub(crate) mod grid_swarm;
 pub mod leader;
 pub mod load;
 pub mod locate;

@@ -1,14 +1,17 @@
 //! A P0-like swarm of any size on a square grid, for throughput measurements: P0's
 //! fixed-wing plant and controller (Table 1 gains), each drone hearing its lattice
 //! neighbours over delayed links and sensing the others within the barrier's cut-off.
+//!
+//! Test and bench support, not part of the library: included by `tests/common`, by
+//! `benches/sim_throughput.rs`, by formation-sim's `grid_swarm_steps` example and by
+//! formation-sim's own unit tests (each through `#[path]`).
 
 use core::fmt::Write as _;
 
 use formation_core::potential::{BarrierParams, BarrierPotential};
 
-use super::Scenario;
-use crate::ScenarioError;
-use crate::rng::Rng;
+use formation_sim::rng::Rng;
+use formation_sim::{Scenario, ScenarioError};
 
 /// The grid swarm's size and layout.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -35,6 +38,21 @@ impl Default for GridSwarm {
 /// P0 Table 1 barrier: `K_a = 1`, `d_ij = 10 m`.
 const SAFETY_DISTANCE: f64 = 10.0;
 
+/// The random stream of the drones' jitter ("grid").
+const RNG_STREAM: u64 = 0x6772_6964;
+
+/// The lightest drone's mass less one `MASS_STEP` [kg].
+const BASE_MASS: f64 = 200.0;
+
+/// Mass difference between successive drones (ten masses, repeating) [kg].
+const MASS_STEP: f64 = 5.0;
+
+/// Flight height [m].
+const ALTITUDE: f64 = 1000.0;
+
+/// Airspeed [m/s].
+const SPEED: f64 = 60.0;
+
 impl GridSwarm {
     /// `n` drones, the other settings at their defaults.
     pub fn of(agents: usize) -> Self {
@@ -55,10 +73,17 @@ impl GridSwarm {
 
     /// The scenario as TOML.
     pub fn toml(&self) -> String {
+        let mut t = String::with_capacity(200 * self.agents);
+        self.write_run_and_control(&mut t);
+        self.write_world_and_network(&mut t);
+        self.write_edges(&mut t);
+        self.write_agents(&mut t);
+        t
+    }
+
+    /// The name, the run settings, P0's plant and its controller without the barrier.
+    fn write_run_and_control(&self, t: &mut String) {
         let n = self.agents;
-        let cols = self.columns();
-        let mut rng = Rng::new(self.seed, 0x6772_6964);
-        let mut t = String::with_capacity(200 * n);
         let _ = write!(
             t,
             r#"name = "p0_grid_swarm_{n}"
@@ -100,7 +125,18 @@ gain = 0.5
 initial = [1.0, 1.0, 1.0]
 floor = 1e-3
 
-[controller.collision_free_formation.barrier]
+"#,
+            s = self.spacing,
+            duration = self.duration,
+            seed = self.seed,
+        );
+    }
+
+    /// The barrier, the sensing range, the disturbances and the network up to its edge list.
+    fn write_world_and_network(&self, t: &mut String) {
+        let _ = write!(
+            t,
+            r#"[controller.collision_free_formation.barrier]
 gain = 1.0
 safety_distance = {d:?}
 
@@ -123,13 +159,14 @@ delay = {{ kind = "decaying", a = 0.2, b = 0.4 }}
 kind = "directed"
 edges = [
 "#,
-            s = self.spacing,
-            duration = self.duration,
-            seed = self.seed,
             d = SAFETY_DISTANCE,
             range = self.sensing_range(),
         );
-        // each drone hears its lattice neighbours (up to 4), both ways
+    }
+
+    /// The edge list: each drone hears its lattice neighbours (up to 4), both ways.
+    fn write_edges(&self, t: &mut String) {
+        let (n, cols) = (self.agents, self.columns());
         for i in 0..n {
             let (r, c) = (i / cols, i % cols);
             let mut neighbours = [None; 4];
@@ -142,49 +179,30 @@ edges = [
             }
         }
         t.push_str("]\n");
-        for i in 0..n {
+    }
+
+    /// The drones on the grid at `ALTITUDE`: masses cycling over ten values, speeds, heights
+    /// and headings jittered from the seed.
+    fn write_agents(&self, t: &mut String) {
+        let cols = self.columns();
+        let mut rng = Rng::new(self.seed, RNG_STREAM);
+        for i in 0..self.agents {
             let (r, c) = (i / cols, i % cols);
             let _ = write!(
                 t,
                 "\n[[agents]]\nmass = {:?}\nposition = [{:?}, {:?}, {:?}]\nspeed = {:?}\nheading_deg = {:?}\npath_angle_deg = 0.0\n",
-                200.0 + 5.0 * (1 + i % 10) as f64,
+                BASE_MASS + MASS_STEP * (1 + i % 10) as f64,
                 c as f64 * self.spacing,
                 r as f64 * self.spacing,
-                1000.0 + rng.uniform_in(-0.5, 0.5),
-                60.0 + rng.uniform_in(-1.0, 1.0),
+                ALTITUDE + rng.uniform_in(-0.5, 0.5),
+                SPEED + rng.uniform_in(-1.0, 1.0),
                 rng.uniform_in(-2.0, 2.0),
             );
         }
-        t
     }
 
     /// The validated scenario.
     pub fn scenario(&self) -> Result<Scenario, ScenarioError> {
         Scenario::from_toml(&self.toml(), &format!("<grid swarm of {}>", self.agents))
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn the_cut_off_is_where_the_barrier_gradient_meets_the_tolerance() {
-        let g = GridSwarm::default();
-        let r = g.sensing_range();
-        let magnitude = |r: f64| 4.0 * r / (r * r - 100.0).powi(3);
-        assert!(magnitude(r) <= 1e-6 && magnitude(r * 0.999) > 1e-6, "r = {r}");
-        // 15 m grid: the 4 lattice and 4 diagonal neighbours (21.2 m) are sensed, the next ring (30 m) not
-        assert!(r > 15.0 * 2f64.sqrt() && r < 30.0);
-    }
-
-    #[test]
-    fn the_grid_swarm_is_a_valid_sparse_scenario() {
-        let s = GridSwarm::of(50).scenario().unwrap_or_else(|e| panic!("{e}"));
-        assert_eq!(s.agents.len(), 50);
-        let links = s.network.topology.links(50).expect("valid");
-        // 8 columns: 7 rows of 8 minus 6 = 50 drones; 2 links per lattice edge
-        assert!(links.len() < 4 * 50 && links.len() > 2 * 50);
-        assert!(GridSwarm::of(1).scenario().is_ok());
     }
 }
