@@ -11,6 +11,7 @@ pub mod delay_synchronization;
 pub mod dmpc;
 pub mod improved_smc;
 pub mod kinematic_law;
+pub mod law_kind;
 pub mod pbsmc;
 pub mod plant_kind;
 pub mod plants;

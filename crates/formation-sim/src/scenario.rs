@@ -17,11 +17,11 @@ pub mod dmpc_config;
 pub mod document;
 pub mod dryden_config;
 pub mod fixed_wing_load_factor_config;
-pub mod integrator_kind;
 /// The grid swarm of the throughput tests and benches, for the simulation's own tests.
 #[cfg(test)]
 #[path = "../../../tests/common/grid_swarm.rs"]
 pub(crate) mod grid_swarm;
+pub mod integrator_kind;
 pub mod leader;
 pub mod load;
 pub mod locate;

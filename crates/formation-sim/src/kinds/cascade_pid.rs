@@ -3,11 +3,7 @@
 use formation_core::ParamError;
 use formation_core::control::CascadePid;
 
-use super::controller_kind::{AgentContext, ControllerKind, FilterPoint};
-use super::quadrotor_law::{DELAY_CAPACITY, QuadrotorLaw, build_quadrotor_law};
-use crate::ConfigError;
-use crate::agent::AgentController;
-use crate::safety::safety_config::ResolvedSafety;
+use super::quadrotor_law::{DELAY_CAPACITY, QuadrotorLaw};
 use crate::scenario::quadrotor_control_config::{Airframe, CascadePidConfig};
 
 impl QuadrotorLaw for CascadePidConfig {
@@ -18,25 +14,4 @@ impl QuadrotorLaw for CascadePidConfig {
     }
 }
 
-impl ControllerKind for CascadePidConfig {
-    fn name(&self) -> &str {
-        "cascade_pid"
-    }
-
-    fn build(&self, ctx: &AgentContext<'_>) -> Result<Box<dyn AgentController>, ConfigError> {
-        build_quadrotor_law(self, ctx, None)
-    }
-
-    fn build_filtered(
-        &self,
-        ctx: &AgentContext<'_>,
-        settings: ResolvedSafety,
-    ) -> Result<Box<dyn AgentController>, ConfigError> {
-        build_quadrotor_law(self, ctx, Some(settings))
-    }
-
-    fn filter_point(&self) -> FilterPoint {
-        let gain = self.attitude.angle_gain;
-        FilterPoint::QuadrotorAcceleration { max_tilt_deg: self.max_tilt_deg, attitude_rate: gain[0].min(gain[1]) }
-    }
-}
+super::quadrotor_law::quadrotor_kind!(CascadePidConfig, "cascade_pid");

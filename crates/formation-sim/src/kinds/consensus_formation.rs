@@ -4,11 +4,8 @@ use formation_core::ParamError;
 use formation_core::control::{ConsensusFormation, ConsensusFormationParams};
 use formation_core::model::KinematicLimits;
 
-use super::controller_kind::{AgentContext, ControllerKind, FilterPoint};
-use super::kinematic_law::{KinematicLaw, build_kinematic_law};
-use crate::ConfigError;
-use crate::agent::AgentController;
-use crate::safety::safety_config::ResolvedSafety;
+use super::controller_kind::AgentContext;
+use super::kinematic_law::KinematicLaw;
 use crate::scenario::controller_config::ConsensusFormationConfig;
 
 impl KinematicLaw for ConsensusFormationConfig {
@@ -27,28 +24,4 @@ impl KinematicLaw for ConsensusFormationConfig {
     }
 }
 
-impl ControllerKind for ConsensusFormationConfig {
-    fn name(&self) -> &str {
-        "consensus_formation"
-    }
-
-    fn build(&self, ctx: &AgentContext<'_>) -> Result<Box<dyn AgentController>, ConfigError> {
-        build_kinematic_law(self, ctx, None)
-    }
-
-    fn build_filtered(
-        &self,
-        ctx: &AgentContext<'_>,
-        settings: ResolvedSafety,
-    ) -> Result<Box<dyn AgentController>, ConfigError> {
-        build_kinematic_law(self, ctx, Some(settings))
-    }
-
-    fn follows_leader(&self) -> bool {
-        true
-    }
-
-    fn filter_point(&self) -> FilterPoint {
-        FilterPoint::KinematicAcceleration
-    }
-}
+super::kinematic_law::kinematic_kind!(ConsensusFormationConfig, "consensus_formation");

@@ -66,3 +66,20 @@ fn kinematic_param_error(ctx: &AgentContext<'_>, e: ParamError) -> ConfigError {
     };
     ConfigError::new(path, format!("{e} (agent {})", ctx.index))
 }
+
+/// The `ControllerKind` of a P1 law named `$name`: built through [`build_kinematic_law`],
+/// following the virtual leader, filtered on its desired acceleration.
+macro_rules! kinematic_kind {
+    ($config:ty, $name:literal) => {
+        $crate::kinds::law_kind::law_kind!($config, $name, $crate::kinds::kinematic_law::build_kinematic_law, {
+            fn follows_leader(&self) -> bool {
+                true
+            }
+
+            fn filter_point(&self) -> $crate::kinds::FilterPoint {
+                $crate::kinds::FilterPoint::KinematicAcceleration
+            }
+        });
+    };
+}
+pub(crate) use kinematic_kind;

@@ -75,3 +75,20 @@ pub(crate) fn quadrotor_param_error(ctx: &AgentContext<'_>, e: ParamError) -> Co
     };
     ConfigError::new(key, format!("{e}{hint} (agent {i})"))
 }
+
+/// The `ControllerKind` of a P4 law named `$name`: built through [`build_quadrotor_law`],
+/// filtered on the desired acceleration of its position loop.
+macro_rules! quadrotor_kind {
+    ($config:ty, $name:literal) => {
+        $crate::kinds::law_kind::law_kind!($config, $name, $crate::kinds::quadrotor_law::build_quadrotor_law, {
+            fn filter_point(&self) -> $crate::kinds::FilterPoint {
+                let gain = self.attitude.angle_gain;
+                $crate::kinds::FilterPoint::QuadrotorAcceleration {
+                    max_tilt_deg: self.max_tilt_deg,
+                    attitude_rate: gain[0].min(gain[1]),
+                }
+            }
+        });
+    };
+}
+pub(crate) use quadrotor_kind;
