@@ -21,7 +21,7 @@ pub mod safety_bound;
 pub mod slung_load_transport;
 pub mod target_fencing;
 
-pub use build::{agent_context, build_agent_controller, build_agent_controllers, build_controller, safety_settings};
+pub use build::{agent_context, build_agent_controllers, build_controller, safety_settings};
 pub use controller_kind::{AgentContext, ControllerKind, FilterPoint};
 pub use plant_kind::PlantKind;
 pub use plants::{build_plant, plant_kind};

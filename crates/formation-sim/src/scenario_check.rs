@@ -7,7 +7,7 @@ use std::path::Path;
 use formation_core::Vec3;
 
 use crate::ConfigError;
-use crate::kinds::{build_controller, controller_kind, safety_settings};
+use crate::kinds::{ControllerKind, agent_context, controller_kind, safety_settings};
 use crate::scenario::disturbance_config::WindConfig;
 use crate::scenario::locate::{location_of, span_of_path};
 use crate::scenario::{PlantConfig, Scenario, ScenarioError};
@@ -29,8 +29,9 @@ pub fn validate(s: &Scenario) -> Result<(), ConfigError> {
     for (i, a) in s.agents.iter().enumerate() {
         a.validate().map_err(|e| e.within(&format!("agents[{i}]")))?;
     }
+    let kind = controller_kind(&s.controller)?;
     check_plant_start(s)?;
-    check_initial_separation(s)?;
+    check_initial_separation(s, &*kind)?;
     s.network.validate(s.agents.len(), s.simulation.duration).map_err(|e| e.within("network"))?;
     s.disturbance.validate(s.agents.len()).map_err(|e| e.within("disturbance"))?;
     if matches!(
@@ -52,13 +53,13 @@ pub fn validate(s: &Scenario) -> Result<(), ConfigError> {
             "the kinematic fixed-wing has no aerodynamics, so wind cannot act on it: give input disturbances as `forces`",
         ));
     }
-    check_leader(s)?;
+    check_leader(s, &*kind)?;
     check_slung_load(s)?;
     validate_target_fencing(s)?;
+    let key = s.controller.key();
     for i in 0..s.agents.len() {
-        build_controller(s, i)?;
+        kind.build(&agent_context(s, &key, i))?;
     }
-    let kind = controller_kind(&s.controller)?;
     safety_settings(s, &*kind)?;
     if let Some(c) = &s.compare {
         c.validate(s, validate).map_err(|e| e.within("compare"))?;
@@ -91,12 +92,12 @@ fn check_plant_start(s: &Scenario) -> Result<(), ConfigError> {
 }
 
 /// P1: a leader section for leader-following controllers, every drone hearing a pinned one.
-fn check_leader(s: &Scenario) -> Result<(), ConfigError> {
+fn check_leader(s: &Scenario, kind: &dyn ControllerKind) -> Result<(), ConfigError> {
     let n = s.agents.len();
     if let Some(l) = &s.leader {
         l.validate(n).map_err(|e| e.within("leader"))?;
     }
-    if !controller_kind(&s.controller)?.follows_leader() {
+    if !kind.follows_leader() {
         return Ok(());
     }
     let Some(leader) = &s.leader else {
@@ -142,8 +143,8 @@ fn check_leader(s: &Scenario) -> Result<(), ConfigError> {
     Ok(())
 }
 
-fn check_initial_separation(s: &Scenario) -> Result<(), ConfigError> {
-    let Some(d) = controller_kind(&s.controller)?.safety_distance() else { return Ok(()) };
+fn check_initial_separation(s: &Scenario, kind: &dyn ControllerKind) -> Result<(), ConfigError> {
+    let Some(d) = kind.safety_distance() else { return Ok(()) };
     let positions: Vec<Vec3<f64>> = s.agents.iter().map(|a| a.initial_position()).collect();
     for i in 0..positions.len() {
         for j in i + 1..positions.len() {

@@ -51,14 +51,3 @@ pub fn build_agent_controllers(s: &Scenario) -> Result<Vec<Box<dyn AgentControll
         })
         .collect()
 }
-
-/// Drone `i`'s controller, behind the safety filter when the scenario asks for one.
-pub fn build_agent_controller(s: &Scenario, i: usize) -> Result<Box<dyn AgentController>, ConfigError> {
-    let kind = controller_kind(&s.controller)?;
-    let key = s.controller.key();
-    let ctx = agent_context(s, &key, i);
-    match safety_settings(s, &*kind)? {
-        Some(settings) => kind.build_filtered(&ctx, settings),
-        None => kind.build(&ctx),
-    }
-}

@@ -8,7 +8,7 @@ use serde::de::DeserializeOwned;
 
 use super::controller_kind::ControllerKind;
 use crate::ConfigError;
-use crate::scenario::controller_section::SHIPPED_CONTROLLERS;
+use crate::scenario::controller_config::SHIPPED_CONTROLLERS;
 use crate::scenario::{ControllerConfig, RegisteredSection};
 
 /// Reads a registered kind's `[controller.<name>]` table into the kind.

@@ -9,30 +9,25 @@ use serde::{Deserialize, Serialize};
 
 use super::dmpc_config::DmpcConfig;
 
-/// The controller, as `[controller.<kind>]`: one of the shipped kinds, or a kind a user
-/// registered (`formation_sim::kinds::register_controller`), kept as its TOML table.
-#[derive(Clone, Debug, PartialEq)]
-pub enum ControllerConfig {
+super::controller_section::controller_sections! {
     /// P0: ESO + saturation with anti-windup + barrier potentials + delayed consensus
-    CollisionFreeFormation(CollisionFreeFormationConfig),
+    CollisionFreeFormation(CollisionFreeFormationConfig) = "collision_free_formation",
     /// P4: dual-loop (position, attitude) cascade PID with loop delays, uncompensated
-    CascadePid(super::quadrotor_control_config::CascadePidConfig),
+    CascadePid(super::quadrotor_control_config::CascadePidConfig) = "cascade_pid",
     /// P4: synchronisation on delayed errors with delay compensation
-    DelaySynchronization(super::quadrotor_control_config::DelaySynchronizationConfig),
+    DelaySynchronization(super::quadrotor_control_config::DelaySynchronizationConfig) = "delay_synchronization",
     /// P1: passivity-based sliding-mode control on the kinematic fixed-wing
-    Pbsmc(PbsmcConfig),
+    Pbsmc(PbsmcConfig) = "pbsmc",
     /// P1 Table 3 baseline: leader-following consensus control (CC)
-    ConsensusFormation(ConsensusFormationConfig),
+    ConsensusFormation(ConsensusFormationConfig) = "consensus_formation",
     /// P1 Table 3 baseline: improved sliding-mode control (ISMC)
-    ImprovedSmc(ImprovedSmcConfig),
+    ImprovedSmc(ImprovedSmcConfig) = "improved_smc",
     /// P1 Table 3 baseline: distributed MPC, one clarabel QP per drone and control period
-    Dmpc(DmpcConfig),
+    Dmpc(DmpcConfig) = "dmpc",
     /// P2: IPPC + integral backstepping SMC + EDO for the slung-load team (and its Table 4 baselines)
-    SlungLoadTransport(super::slung_load_control_config::SlungLoadTransportConfig),
+    SlungLoadTransport(super::slung_load_control_config::SlungLoadTransportConfig) = "slung_load_transport",
     /// P3: cooperative target fencing with collision, obstacle avoidance and connectivity (eq. (22))
-    TargetFencing(super::target_fencing_config::TargetFencingConfig),
-    /// a kind registered from outside the simulator, resolved by the kinds registry
-    Registered(RegisteredSection),
+    TargetFencing(super::target_fencing_config::TargetFencingConfig) = "target_fencing",
 }
 
 /// A `[controller.<name>]` table whose name is not a shipped kind: the registry parses it.
@@ -144,22 +139,6 @@ pub struct CollisionFreeFormationConfig {
 }
 
 impl ControllerConfig {
-    /// The controller's name in logs and messages.
-    pub fn name(&self) -> &str {
-        match self {
-            ControllerConfig::CollisionFreeFormation(_) => "collision_free_formation",
-            ControllerConfig::CascadePid(_) => "cascade_pid",
-            ControllerConfig::DelaySynchronization(_) => "delay_synchronization",
-            ControllerConfig::Pbsmc(_) => "pbsmc",
-            ControllerConfig::ConsensusFormation(_) => "consensus_formation",
-            ControllerConfig::ImprovedSmc(_) => "improved_smc",
-            ControllerConfig::Dmpc(_) => "dmpc",
-            ControllerConfig::SlungLoadTransport(_) => "slung_load_transport",
-            ControllerConfig::TargetFencing(_) => "target_fencing",
-            ControllerConfig::Registered(r) => &r.name,
-        }
-    }
-
     /// The key of this controller's table under `[controller]`.
     pub fn key(&self) -> String {
         format!("controller.{}", self.name())

@@ -5,42 +5,62 @@
 use std::fmt;
 
 use serde::de::{self, MapAccess, Visitor};
-use serde::ser::SerializeMap;
-use serde::{Deserialize, Deserializer, Serialize, Serializer};
+use serde::{Deserialize, Deserializer};
 
-use super::controller_config::{ControllerConfig, RegisteredSection};
+use super::controller_config::{ControllerConfig, SHIPPED_CONTROLLERS};
 
-/// The names of the shipped kinds, in the order `formation list` and errors show them.
-pub const SHIPPED_CONTROLLERS: [&str; 9] = [
-    "collision_free_formation",
-    "cascade_pid",
-    "delay_synchronization",
-    "pbsmc",
-    "consensus_formation",
-    "improved_smc",
-    "dmpc",
-    "slung_load_transport",
-    "target_fencing",
-];
-
-impl Serialize for ControllerConfig {
-    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        let mut map = serializer.serialize_map(Some(1))?;
-        match self {
-            ControllerConfig::CollisionFreeFormation(c) => map.serialize_entry(self.name(), c)?,
-            ControllerConfig::CascadePid(c) => map.serialize_entry(self.name(), c)?,
-            ControllerConfig::DelaySynchronization(c) => map.serialize_entry(self.name(), c)?,
-            ControllerConfig::Pbsmc(c) => map.serialize_entry(self.name(), c)?,
-            ControllerConfig::ConsensusFormation(c) => map.serialize_entry(self.name(), c)?,
-            ControllerConfig::ImprovedSmc(c) => map.serialize_entry(self.name(), c)?,
-            ControllerConfig::Dmpc(c) => map.serialize_entry(self.name(), c)?,
-            ControllerConfig::SlungLoadTransport(c) => map.serialize_entry(self.name(), c)?,
-            ControllerConfig::TargetFencing(c) => map.serialize_entry(self.name(), c)?,
-            ControllerConfig::Registered(r) => map.serialize_entry(&r.name, &r.table)?,
+/// Declares the shipped controller sections once, as `Variant(Type) = "name"`: the
+/// `ControllerConfig` enum (with the `Registered` variant for every other name), the list of
+/// names, `name()`, and how each section is written and read.
+macro_rules! controller_sections {
+    ($($(#[doc = $doc:literal])* $variant:ident($ty:ty) = $name:literal,)*) => {
+        /// The controller, as `[controller.<kind>]`: one of the shipped kinds, or a kind a user
+        /// registered (`formation_sim::kinds::register_controller`), kept as its TOML table.
+        #[derive(Clone, Debug, PartialEq)]
+        pub enum ControllerConfig {
+            $($(#[doc = $doc])* $variant($ty),)*
+            /// a kind registered from outside the simulator, resolved by the kinds registry
+            Registered(RegisteredSection),
         }
-        map.end()
-    }
+
+        /// The names of the shipped kinds, in the order `formation list` and errors show them.
+        pub const SHIPPED_CONTROLLERS: &[&str] = &[$($name),*];
+
+        impl ControllerConfig {
+            /// The controller's name in logs and messages.
+            pub fn name(&self) -> &str {
+                match self {
+                    $(ControllerConfig::$variant(_) => $name,)*
+                    ControllerConfig::Registered(r) => &r.name,
+                }
+            }
+
+            /// The section named `name`, read from the next value of `map`.
+            pub(super) fn read_section<'de, A: serde::de::MapAccess<'de>>(
+                name: String,
+                map: &mut A,
+            ) -> Result<Self, A::Error> {
+                Ok(match name.as_str() {
+                    $($name => ControllerConfig::$variant(map.next_value()?),)*
+                    _ => ControllerConfig::Registered(RegisteredSection { name, table: map.next_value()? }),
+                })
+            }
+        }
+
+        impl serde::Serialize for ControllerConfig {
+            fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+                use serde::ser::SerializeMap;
+                let mut map = serializer.serialize_map(Some(1))?;
+                match self {
+                    $(ControllerConfig::$variant(c) => map.serialize_entry($name, c)?,)*
+                    ControllerConfig::Registered(r) => map.serialize_entry(&r.name, &r.table)?,
+                }
+                map.end()
+            }
+        }
+    };
 }
+pub(crate) use controller_sections;
 
 impl<'de> Deserialize<'de> for ControllerConfig {
     fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
@@ -65,18 +85,7 @@ impl<'de> Visitor<'de> for SectionVisitor {
                 SHIPPED_CONTROLLERS[0]
             )));
         };
-        let config = match name.as_str() {
-            "collision_free_formation" => ControllerConfig::CollisionFreeFormation(map.next_value()?),
-            "cascade_pid" => ControllerConfig::CascadePid(map.next_value()?),
-            "delay_synchronization" => ControllerConfig::DelaySynchronization(map.next_value()?),
-            "pbsmc" => ControllerConfig::Pbsmc(map.next_value()?),
-            "consensus_formation" => ControllerConfig::ConsensusFormation(map.next_value()?),
-            "improved_smc" => ControllerConfig::ImprovedSmc(map.next_value()?),
-            "dmpc" => ControllerConfig::Dmpc(map.next_value()?),
-            "slung_load_transport" => ControllerConfig::SlungLoadTransport(map.next_value()?),
-            "target_fencing" => ControllerConfig::TargetFencing(map.next_value()?),
-            _ => ControllerConfig::Registered(RegisteredSection { name, table: map.next_value()? }),
-        };
+        let config = ControllerConfig::read_section(name, &mut map)?;
         if let Some(second) = map.next_key::<String>()? {
             return Err(de::Error::custom(format!(
                 "one controller per scenario: `{}` and `{second}` both given",
