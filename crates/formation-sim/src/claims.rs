@@ -46,7 +46,7 @@ impl ClaimConfig {
     }
 
     /// P2: the claim checked against a run's load figures, if its metric is one of them.
-    pub fn check_payload(&self, p: &crate::world::payload_watch::PayloadSummary) -> Option<ClaimResult> {
+    pub fn check_payload(&self, p: &crate::metrics::PayloadSummary) -> Option<ClaimResult> {
         let measured = match self.metric {
             ClaimMetric::EnvelopeViolations => p.position_envelope_violations + p.attitude_envelope_violations,
             ClaimMetric::MinLoadDistance => p.min_load_distance,

@@ -16,6 +16,7 @@ pub mod compare_slung_load;
 pub mod config_error;
 pub mod dmpc;
 pub mod error;
+pub mod gust;
 pub mod integrate;
 pub mod kinds;
 pub mod metrics;

@@ -2,6 +2,7 @@
 
 pub mod fencing;
 pub mod formation_error;
+pub mod payload_summary;
 pub mod run_metrics;
 pub mod step_response;
 pub mod sync_error;
@@ -10,6 +11,7 @@ pub mod tracking_indices;
 pub use crate::spatial::pairwise::{ClosestPair, closest_pair};
 pub use fencing::{FencingBounds, FencingMetrics, FencingPoint, FencingStep, FencingSummary, LinkEvent, fencing_error};
 pub use formation_error::{FormationMetrics, FormationPoint, FormationSample, FormationSummary};
+pub use payload_summary::{PayloadSummary, SlackEvent};
 pub use run_metrics::{RunMetrics, RunMetricsSummary, SeriesPoint};
 pub use step_response::{StepResponse, step_response};
 pub use sync_error::{max_velocity_error, sync_error};

@@ -1,5 +1,6 @@
 //! Vehicle dynamics: one state vector for the whole swarm (and its payload, where there is one).
 
+pub(crate) mod agent_rk4;
 pub mod any_plant;
 pub mod double_integrator;
 pub mod environment;

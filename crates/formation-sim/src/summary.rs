@@ -50,7 +50,7 @@ pub struct Summary {
     pub safety: Option<crate::safety::SafetySummary>,
     /// P2: the load, its cables (tensions, slack events) and the envelopes
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub payload: Option<crate::world::payload_watch::PayloadSummary>,
+    pub payload: Option<crate::metrics::PayloadSummary>,
 }
 
 impl Summary {
@@ -96,7 +96,7 @@ impl Summary {
     }
 
     /// Adds P2's load figures and checks the scenario's P2 claims against them.
-    pub fn with_payload(mut self, scenario: &Scenario, payload: crate::world::payload_watch::PayloadSummary) -> Self {
+    pub fn with_payload(mut self, scenario: &Scenario, payload: crate::metrics::PayloadSummary) -> Self {
         self.recheck(scenario, |c| c.check_payload(&payload));
         self.payload = Some(payload);
         self

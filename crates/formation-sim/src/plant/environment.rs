@@ -32,21 +32,3 @@ impl Environment for CalmAir {
         Vec3::zeros()
     }
 }
-
-impl Environment for crate::world::Disturbances {
-    fn force(&self, agent: usize, t: f64) -> Vec3<f64> {
-        crate::world::Disturbances::force(self, agent, t)
-    }
-
-    fn wind(&self, agent: usize, t: f64) -> Vec3<f64> {
-        crate::world::Disturbances::wind(self, agent, t)
-    }
-
-    fn uniform_force(&self, t: f64) -> Option<Vec3<f64>> {
-        crate::world::Disturbances::uniform_force(self, t)
-    }
-
-    fn uniform_wind(&self, t: f64) -> Option<Vec3<f64>> {
-        crate::world::Disturbances::uniform_wind(self, t)
-    }
-}

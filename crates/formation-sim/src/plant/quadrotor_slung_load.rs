@@ -14,8 +14,8 @@ use formation_core::{Actuation, OwnState, Vec3};
 
 use super::quadrotor::body_z;
 use super::{Environment, Plant, PlantFault};
+use crate::gust::one_minus_cosine;
 use crate::scenario::slung_load_config::SlungLoadPlantConfig;
-use crate::world::one_minus_cosine;
 
 /// At most this many drones (the constraint solve uses fixed-size buffers).
 pub const MAX_SLUNG_DRONES: usize = 16;

@@ -3,9 +3,9 @@
 use formation_core::{Actuation, OwnState, Vec3};
 use rayon::prelude::*;
 
+use super::agent_rk4::{MAX_AGENT_STATE, rk4_step_of_one_agent, stage_times};
 use super::kinematic_fixed_wing::LimitActivity;
 use super::{Environment, Plant, PlantFault};
-use crate::integrate::rk4::{MAX_AGENT_STATE, rk4_step_of_one_agent, stage_times};
 
 /// The dynamics of one vehicle that does not interact physically with the others.
 pub trait AgentModel: Send + Sync {

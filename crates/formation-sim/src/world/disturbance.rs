@@ -1,12 +1,14 @@
 //! The runtime that evaluates the scenario's `[disturbance]` section: explicit force
 //! disturbances `d_i` (P0, P1) and the wind at each drone (mean + gusts + Dryden turbulence).
 
+use formation_core::Vec3;
 use nalgebra::Vector3;
 
 use super::agent_selector::AgentSelector;
 use super::dryden::DrydenTurbulence;
 use super::profile::VectorProfile;
 use crate::ConfigError;
+use crate::plant::Environment;
 pub use crate::scenario::disturbance_config::{DisturbanceConfig, ForceDisturbance, WindConfig};
 
 /// The disturbances of a run, ready to evaluate: per agent, the force `d_i(t)` [N] and
@@ -142,6 +144,25 @@ impl Disturbances {
     /// The turbulence in use, if any (its parameters are worth logging).
     pub fn turbulence(&self) -> Option<&DrydenTurbulence> {
         self.turbulence.as_ref()
+    }
+}
+
+/// The scenario's disturbances as the plant reads them.
+impl Environment for Disturbances {
+    fn force(&self, agent: usize, t: f64) -> Vec3<f64> {
+        Disturbances::force(self, agent, t)
+    }
+
+    fn wind(&self, agent: usize, t: f64) -> Vec3<f64> {
+        Disturbances::wind(self, agent, t)
+    }
+
+    fn uniform_force(&self, t: f64) -> Option<Vec3<f64>> {
+        Disturbances::uniform_force(self, t)
+    }
+
+    fn uniform_wind(&self, t: f64) -> Option<Vec3<f64>> {
+        Disturbances::uniform_wind(self, t)
     }
 }
 

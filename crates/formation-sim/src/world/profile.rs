@@ -2,7 +2,7 @@
 
 use nalgebra::Vector3;
 
-use super::gust::one_minus_cosine;
+use crate::gust::one_minus_cosine;
 pub use crate::scenario::vector_profile::VectorProfile;
 
 impl VectorProfile {
