@@ -135,49 +135,22 @@ fn run_cli(cli: Cli) -> Result<ExitCode> {
             let out = out.unwrap_or_else(|| PathBuf::from("out").join(&scenario.name));
             std::fs::create_dir_all(&out)
                 .with_context(|| format!("{}: cannot create the output folder", out.display()))?;
-            if formation_sim::compare_slung_load::applies(&scenario) {
-                use formation_sim::compare_slung_load as p2;
-                let logs = out.join("compare");
-                std::fs::create_dir_all(&logs)
-                    .with_context(|| format!("{}: cannot create the log folder", logs.display()))?;
-                let rows = p2::compare_slung_load_recorded(&scenario, &controllers, Some(&logs))?;
-                print!("{}", p2::to_markdown(&rows));
-                for (name, text) in [("compare.csv", p2::to_csv(&rows)), ("compare.md", p2::to_markdown(&rows))] {
-                    let path = out.join(name);
-                    std::fs::write(&path, text).with_context(|| format!("{}: cannot write", path.display()))?;
-                    println!("  {}", path.display());
-                }
-                let page = out.join("compare.html");
-                formation_sim::report::write_slung_load_compare_report(&scenario, &rows, &logs, &page)?;
-                println!("  {}", page.display());
-                let safety = || rows.iter().filter_map(|r| r.safety.as_ref().map(|s| (r.label.as_str(), s)));
-                write_safety_table(
-                    &out,
-                    formation_sim::compare::safety_rows::safety_text(safety()),
-                    formation_sim::compare::safety_rows::safety_markdown(safety()),
-                )?;
-                return Ok(ExitCode::SUCCESS);
-            }
             let logs = out.join("compare");
             std::fs::create_dir_all(&logs)
                 .with_context(|| format!("{}: cannot create the log folder", logs.display()))?;
-            let table = formation_sim::compare::compare_recorded(
-                &scenario,
-                &controllers,
-                &file.display().to_string(),
-                Some(&logs),
-            )?;
+            let source = file.display().to_string();
+            let table = formation_sim::comparison::run_comparison(&scenario, &controllers, &source, &logs)?;
             print!("{}", table.to_text());
-            println!("{}", table.legend());
-            for (name, text) in [("compare.csv", table.to_csv()), ("compare.md", table.to_markdown())] {
+            for (name, text) in table.files() {
                 let path = out.join(name);
                 std::fs::write(&path, text).with_context(|| format!("{}: cannot write", path.display()))?;
                 println!("  {}", path.display());
             }
             let page = out.join("compare.html");
-            formation_sim::report::write_compare_report(&table, &logs, scenario.simulation.seed, &page)?;
+            table.write_page(&logs, scenario.simulation.seed, &page)?;
             println!("  {}", page.display());
-            write_safety_table(&out, table.safety_text(), table.safety_markdown())?;
+            let (text, markdown) = table.safety();
+            write_safety_table(&out, text, markdown)?;
             Ok(ExitCode::SUCCESS)
         }
     }

@@ -10,7 +10,7 @@ use crate::RunOptions;
 use crate::compare::{CompareError, variants};
 use crate::metrics::TrackingIndices;
 use crate::run_traces::record_slung_load_with;
-use crate::scenario::{PlantConfig, Scenario};
+use crate::scenario::Scenario;
 
 /// One row.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -27,11 +27,6 @@ pub struct SlungLoadRow {
     pub diverged: Option<String>,
     /// separation and safety-filter figures (scenarios with a `[safety]` section)
     pub safety: Option<crate::compare::safety_rows::SafetyRow>,
-}
-
-/// True for a scenario whose comparison this module tabulates.
-pub fn applies(s: &Scenario) -> bool {
-    matches!(s.plant, PlantConfig::QuadrotorSlungLoad(_))
 }
 
 /// Runs `labels` (all when empty) and gathers the rows.

@@ -23,7 +23,7 @@ pub mod target_fencing;
 
 pub use build::{agent_context, build_agent_controllers, build_controller, safety_settings};
 pub use controller_kind::{AgentContext, ControllerKind, FilterPoint};
-pub use plant_kind::PlantKind;
+pub use plant_kind::{CompareTable, PlantKind};
 pub use plants::{build_plant, plant_kind};
 pub use quadrotor_law::DELAY_CAPACITY;
 pub use registry::{KindRef, controller_kind, register_controller, registered_controllers, section};

@@ -13,6 +13,7 @@ pub mod agent;
 pub mod claims;
 pub mod compare;
 pub mod compare_slung_load;
+pub mod comparison;
 pub mod config_error;
 pub mod dmpc;
 pub mod error;

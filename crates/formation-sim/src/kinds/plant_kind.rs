@@ -3,8 +3,22 @@
 use crate::plant::AnyPlant;
 use crate::scenario::AgentConfig;
 
+/// Which table `formation compare` tabulates a plant's runs in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CompareTable {
+    /// convergence time, effort, error bound, chattering of the commands (P1 Table 3)
+    Formation,
+    /// the slung load's tracking indices, envelopes and cable tension (P2 Table 4)
+    SlungLoad,
+}
+
 /// One plant kind, implemented by its scenario section.
 pub trait PlantKind {
     /// The vehicles of `agents`, each at its initial state.
     fn build(&self, agents: &[AgentConfig]) -> AnyPlant;
+
+    /// The table `formation compare` gives this plant's runs.
+    fn compare_table(&self) -> CompareTable {
+        CompareTable::Formation
+    }
 }

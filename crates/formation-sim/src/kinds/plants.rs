@@ -4,7 +4,7 @@
 
 use formation_core::model::KinematicLimits;
 
-use super::plant_kind::PlantKind;
+use super::plant_kind::{CompareTable, PlantKind};
 use crate::plant::quadrotor_slung_load::SlungDrone;
 use crate::plant::{
     AnyPlant, DoubleIntegrator, FixedWingLoadFactor, FixedWingPointMass, KinematicFixedWing, QuadrotorSlungLoad, Swarm,
@@ -93,6 +93,10 @@ impl PlantKind for SlungLoadPlantConfig {
             .map(|a| SlungDrone { mass: a.mass, position: a.initial_position(), velocity: a.initial_velocity() })
             .collect();
         AnyPlant::SlungLoad(Box::new(QuadrotorSlungLoad::new(self.clone(), drones)))
+    }
+
+    fn compare_table(&self) -> CompareTable {
+        CompareTable::SlungLoad
     }
 }
 
