@@ -79,3 +79,39 @@ fn a_convex_mesh_in_general_position_is_accepted() {
     let s = Scenario::from_toml(&text.replacen(r#"shape = { kind = "ball", radius = 30.0 }"#, mesh, 1), "p3.toml");
     assert!(s.is_ok(), "{:?}", s.err());
 }
+
+#[test]
+fn drones_starting_within_two_body_radii_are_refused() {
+    // P3 Assumption 2: every pair starts beyond 2 r_in = 20 m; these two start 5 m apart
+    let (key, msg) = error_after("position = [-160.0, 30.0, 1010.0]", "position = [-150.0, -25.0, 990.0]");
+    assert_eq!(key, "agents[1].position");
+    assert!(msg.contains("5.00 m apart") && msg.contains("20 m"), "{msg}");
+    // and co-located drones too
+    let (key, _) = error_after("position = [-160.0, 30.0, 1010.0]", "position = [-150.0, -30.0, 990.0]");
+    assert_eq!(key, "agents[1].position");
+}
+
+#[test]
+fn a_one_drone_team_with_claims_on_pairs_is_refused() {
+    let text = std::fs::read_to_string(common::scenario_path("p3_fencing_manoeuvring_target")).expect("shipped");
+    // keep the first [[agents]] table only
+    let first = text.find("[[agents]]").expect("agents");
+    let second = first + 1 + text[first + 1..].find("[[agents]]").expect("a second drone");
+    let end = text.find("[target]").expect("target");
+    let one = format!("{}{}", &text[..second], &text[end..]);
+    match Scenario::from_toml(&one, "p3.toml") {
+        Err(ScenarioError::Invalid { key, message, .. }) => {
+            assert!(key.starts_with("claims[") && key.ends_with("].metric"), "{key}");
+            assert!(message.contains("at least two"), "{message}");
+        }
+        Err(other) => panic!("unexpected error {other}"),
+        Ok(_) => panic!("a one-drone P3 team was accepted"),
+    }
+}
+
+#[test]
+fn a_start_speed_above_the_plants_max_speed_is_refused() {
+    let (key, msg) = error_after("speed = 62.0", "speed = 250.0");
+    assert_eq!(key, "agents[0].speed");
+    assert!(msg.contains("max_speed"), "{msg}");
+}

@@ -120,3 +120,20 @@ fn the_command_line_reports_bad_input_and_strict_failures_by_exit_status() {
     // in 5 s mu cannot fall 100-fold: P0-C2 fails, and --strict turns that into exit status 2
     assert_eq!(run(true).status.code(), Some(2));
 }
+
+#[test]
+fn a_start_speed_above_the_plants_max_speed_is_refused() {
+    let (key, _, _, detail) = error_after("speed = 60.0", "speed = 400.0");
+    assert_eq!(key, "agents[0].speed");
+    assert!(detail.contains("above the plant's `max_speed` 300"), "{detail}");
+}
+
+#[test]
+fn absurd_start_values_are_refused_with_their_key() {
+    let (key, _, _, detail) = error_after("speed = 60.0", "speed = 1e308");
+    assert_eq!(key, "agents[0].speed");
+    assert!(detail.contains("the simulator accepts"), "{detail}");
+    let (key, _, _, detail) = error_after("position = [0.0, 0.0, 1000.0]", "position = [0.0, 2e6, 1000.0]");
+    assert_eq!(key, "agents[0].position");
+    assert!(detail.contains("beyond"), "{detail}");
+}

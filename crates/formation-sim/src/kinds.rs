@@ -13,6 +13,7 @@ pub mod improved_smc;
 pub mod kinematic_law;
 pub mod law_kind;
 pub mod pbsmc;
+pub mod plant_checks;
 pub mod plant_kind;
 pub mod plants;
 pub mod quadrotor_law;

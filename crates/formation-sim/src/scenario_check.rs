@@ -7,10 +7,9 @@ use std::path::Path;
 use formation_core::Vec3;
 
 use crate::ConfigError;
-use crate::kinds::{ControllerKind, agent_context, controller_kind, safety_settings};
-use crate::scenario::disturbance_config::WindConfig;
+use crate::kinds::{ControllerKind, agent_context, controller_kind, plant_kind, safety_settings};
 use crate::scenario::locate::{location_of, span_of_path};
-use crate::scenario::{PlantConfig, Scenario, ScenarioError};
+use crate::scenario::{Scenario, ScenarioError};
 
 /// Every check of the scenario, each error with its key path from the document root.
 pub fn validate(s: &Scenario) -> Result<(), ConfigError> {
@@ -30,32 +29,14 @@ pub fn validate(s: &Scenario) -> Result<(), ConfigError> {
         a.validate().map_err(|e| e.within(&format!("agents[{i}]")))?;
     }
     let kind = controller_kind(&s.controller)?;
-    check_plant_start(s)?;
     check_initial_separation(s, &*kind)?;
     s.network.validate(s.agents.len(), s.simulation.duration).map_err(|e| e.within("network"))?;
     s.disturbance.validate(s.agents.len()).map_err(|e| e.within("disturbance"))?;
-    if matches!(
-        s.plant,
-        PlantConfig::DoubleIntegrator(_) | PlantConfig::Quadrotor(_) | PlantConfig::QuadrotorSlungLoad(_)
-    ) && !is_calm(&s.disturbance.wind)
-    {
-        return Err(ConfigError::new(
-            "disturbance.wind",
-            format!(
-                "the {} has no aerodynamics, so wind cannot act on it: give the disturbance as `forces`",
-                s.plant.name().replace('_', " ")
-            ),
-        ));
-    }
-    if matches!(s.plant, PlantConfig::KinematicFixedWing(_)) && !is_calm(&s.disturbance.wind) {
-        return Err(ConfigError::new(
-            "disturbance.wind",
-            "the kinematic fixed-wing has no aerodynamics, so wind cannot act on it: give input disturbances as `forces`",
-        ));
-    }
+    plant_kind(&s.plant).check(s)?;
+    kind.check(s)?;
+    check_claims_have_pairs(s)?;
     check_leader(s, &*kind)?;
-    check_slung_load(s)?;
-    validate_target_fencing(s)?;
+    check_world_extensions(s, &*kind)?;
     let key = s.controller.key();
     for i in 0..s.agents.len() {
         kind.build(&agent_context(s, &key, i))?;
@@ -69,24 +50,6 @@ pub fn validate(s: &Scenario) -> Result<(), ConfigError> {
     }
     for (i, c) in s.claims.iter().enumerate() {
         c.validate(s).map_err(|e| e.within(&format!("claims[{i}]")))?;
-    }
-    Ok(())
-}
-
-fn check_plant_start(s: &Scenario) -> Result<(), ConfigError> {
-    if let PlantConfig::FixedWingPointMass(p) = &s.plant {
-        for (i, a) in s.agents.iter().enumerate() {
-            let speed = a.initial_velocity().norm();
-            if speed < p.min_speed {
-                return Err(ConfigError::new(
-                    format!("agents[{i}].{}", if a.velocity.is_some() { "velocity" } else { "speed" }),
-                    format!(
-                        "initial speed {speed:.2} m/s is below the plant's `min_speed` {} m/s: the aircraft would stall",
-                        p.min_speed
-                    ),
-                ));
-            }
-        }
     }
     Ok(())
 }
@@ -120,31 +83,12 @@ fn check_leader(s: &Scenario, kind: &dyn ControllerKind) -> Result<(), ConfigErr
             ),
         ));
     }
-    if let PlantConfig::KinematicFixedWing(lim) = &s.plant {
-        for (i, a) in s.agents.iter().enumerate() {
-            let k = a.initial_kinematics();
-            if k.x < lim.min_speed || k.x > lim.max_speed {
-                return Err(ConfigError::new(
-                    format!("agents[{i}].{}", if a.velocity.is_some() { "velocity" } else { "speed" }),
-                    format!(
-                        "initial speed {} m/s is outside [V_min, V_max] = [{}, {}] m/s",
-                        k.x, lim.min_speed, lim.max_speed
-                    ),
-                ));
-            }
-            if k.z < lim.min_path_angle || k.z > lim.max_path_angle {
-                return Err(ConfigError::new(
-                    format!("agents[{i}].path_angle_deg"),
-                    "initial path angle is outside [gamma_min, gamma_max]",
-                ));
-            }
-        }
-    }
     Ok(())
 }
 
+/// No two drones start within the kind's start separation (its safety distance, P3's `2 r_in`).
 fn check_initial_separation(s: &Scenario, kind: &dyn ControllerKind) -> Result<(), ConfigError> {
-    let Some(d) = kind.safety_distance() else { return Ok(()) };
+    let Some(d) = kind.start_separation() else { return Ok(()) };
     let positions: Vec<Vec3<f64>> = s.agents.iter().map(|a| a.initial_position()).collect();
     for i in 0..positions.len() {
         for j in i + 1..positions.len() {
@@ -178,26 +122,13 @@ fn check_strong_connectivity(s: &Scenario) -> Result<(), ConfigError> {
     Ok(())
 }
 
-/// True when the wind section asks for no wind at all.
-fn is_calm(wind: &WindConfig) -> bool {
-    wind.mean == [0.0; 3] && wind.gusts.is_empty() && wind.turbulence.is_none()
-}
-
-/// P3's checks across sections: target present, obstacles well formed and clear of every start.
-fn validate_target_fencing(s: &Scenario) -> Result<(), ConfigError> {
+/// The target and obstacles well formed, every drone's body clear of every obstacle at the start.
+fn check_world_extensions(s: &Scenario, kind: &dyn ControllerKind) -> Result<(), ConfigError> {
     if let Some(t) = &s.target {
         t.validate().map_err(|e| e.within("target"))?;
     }
     let obstacles = crate::world::Obstacles::new(&s.obstacles).map_err(|e| e.within("obstacles"))?;
-    let body = match &s.controller {
-        crate::scenario::ControllerConfig::TargetFencing(c) => {
-            if s.target.is_none() {
-                return Err(ConfigError::new("target", "`target_fencing` fences a target: add a `[target]` section"));
-            }
-            c.body_radius
-        }
-        _ => 0.0,
-    };
+    let body = kind.body_radius();
     for (i, a) in s.agents.iter().enumerate() {
         let p: Vec3<f64> = a.initial_position();
         for k in 0..obstacles.len() {
@@ -213,43 +144,22 @@ fn validate_target_fencing(s: &Scenario) -> Result<(), ConfigError> {
             }
         }
     }
-    if let PlantConfig::FixedWingLoadFactor(p) = &s.plant {
-        let w = &s.disturbance.wind;
-        if w.mean != [0.0; 3] || !w.gusts.is_empty() || w.turbulence.is_some() {
-            return Err(ConfigError::new(
-                "disturbance.wind",
-                "P3's fixed-wing takes drag along the inertial velocity (no wind model): give disturbances as `forces`",
-            ));
-        }
-        for (i, a) in s.agents.iter().enumerate() {
-            let v = a.initial_velocity().norm();
-            if v <= p.stall_speed {
-                return Err(ConfigError::new(
-                    format!("agents[{i}].{}", if a.velocity.is_some() { "velocity" } else { "speed" }),
-                    format!("initial speed {v:.2} m/s is at or below the plant's `stall_speed` {} m/s", p.stall_speed),
-                ));
-            }
-        }
-    }
     Ok(())
 }
 
-/// The checks across sections for the P2 plant: its controller, calm `[disturbance.wind]`, at most 16 drones.
-fn check_slung_load(s: &Scenario) -> Result<(), ConfigError> {
-    let PlantConfig::QuadrotorSlungLoad(_) = &s.plant else { return Ok(()) };
-    if s.agents.len() > crate::plant::quadrotor_slung_load::MAX_SLUNG_DRONES {
-        return Err(ConfigError::new(
-            "agents",
-            format!("at most {} drones carry one load", crate::plant::quadrotor_slung_load::MAX_SLUNG_DRONES),
-        ));
+/// A claim on pairs of drones (separation, synchronisation) refused on a one-drone team:
+/// it would hold for want of a pair.
+fn check_claims_have_pairs(s: &Scenario) -> Result<(), ConfigError> {
+    if s.agents.len() >= 2 {
+        return Ok(());
     }
-    if !matches!(s.controller, crate::scenario::ControllerConfig::SlungLoadTransport(_)) {
-        return Err(ConfigError::new(
-            "plant",
-            format!("`[plant.quadrotor_slung_load]` is flown by `slung_load_transport`, not `{}`", s.controller.name()),
-        ));
+    match s.claims.iter().position(|c| c.metric.needs_two_drones()) {
+        Some(k) => Err(ConfigError::new(
+            format!("claims[{k}].metric"),
+            "this metric compares drones with each other: the scenario needs at least two `[[agents]]`",
+        )),
+        None => Ok(()),
     }
-    Ok(())
 }
 
 impl Scenario {

@@ -6,7 +6,7 @@ use crate::agent::AgentController;
 use crate::safety::FilteredController;
 use crate::safety::safety_config::ResolvedSafety;
 use crate::scenario::target_config::TargetConfig;
-use crate::scenario::{AgentConfig, LeaderConfig, PlantConfig};
+use crate::scenario::{AgentConfig, LeaderConfig, PlantConfig, Scenario};
 
 /// What one drone's controller is built from: its own data and the few shared facts a
 /// law needs (never the whole scenario).
@@ -86,6 +86,23 @@ pub trait ControllerKind: Send + Sync {
     /// Where the safety filter acts on this kind's command.
     fn filter_point(&self) -> FilterPoint {
         FilterPoint::Output
+    }
+
+    /// The distance below which two drones may not start [m]: closer, the controller's
+    /// separation claims mean nothing. The default is [`Self::safety_distance`].
+    fn start_separation(&self) -> Option<f64> {
+        self.safety_distance()
+    }
+
+    /// The radius of each drone's body that must start clear of every obstacle [m].
+    fn body_radius(&self) -> f64 {
+        0.0
+    }
+
+    /// The kind's checks against the other sections of `s` (what it needs of them), errors
+    /// keyed from the document root.
+    fn check(&self, _s: &Scenario) -> Result<(), ConfigError> {
+        Ok(())
     }
 }
 

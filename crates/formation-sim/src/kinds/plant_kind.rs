@@ -1,7 +1,8 @@
 //! A plant kind: how one `[plant.<name>]` section becomes the simulated vehicles of every drone.
 
+use crate::ConfigError;
 use crate::plant::AnyPlant;
-use crate::scenario::AgentConfig;
+use crate::scenario::{AgentConfig, Scenario};
 
 /// Which table `formation compare` tabulates a plant's runs in.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -20,5 +21,12 @@ pub trait PlantKind {
     /// The table `formation compare` gives this plant's runs.
     fn compare_table(&self) -> CompareTable {
         CompareTable::Formation
+    }
+
+    /// The plant's checks against the other sections of `s` (the drones' start states in
+    /// its envelope, the disturbances it can feel, the controllers that fly it), errors
+    /// keyed from the document root.
+    fn check(&self, _s: &Scenario) -> Result<(), ConfigError> {
+        Ok(())
     }
 }

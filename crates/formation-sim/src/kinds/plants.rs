@@ -4,7 +4,9 @@
 
 use formation_core::model::KinematicLimits;
 
+use super::plant_checks;
 use super::plant_kind::{CompareTable, PlantKind};
+use crate::ConfigError;
 use crate::plant::quadrotor_slung_load::SlungDrone;
 use crate::plant::{
     AnyPlant, DoubleIntegrator, FixedWingLoadFactor, FixedWingPointMass, KinematicFixedWing, QuadrotorSlungLoad, Swarm,
@@ -47,6 +49,10 @@ impl PlantKind for FixedWingConfig {
                 .collect(),
         ))
     }
+
+    fn check(&self, s: &Scenario) -> Result<(), ConfigError> {
+        plant_checks::fixed_wing(self, s)
+    }
 }
 
 impl PlantKind for DoubleIntegratorConfig {
@@ -63,11 +69,19 @@ impl PlantKind for DoubleIntegratorConfig {
                 .collect(),
         ))
     }
+
+    fn check(&self, s: &Scenario) -> Result<(), ConfigError> {
+        plant_checks::double_integrator(self, s)
+    }
 }
 
 impl PlantKind for QuadrotorConfig {
     fn build(&self, agents: &[AgentConfig]) -> AnyPlant {
         AnyPlant::Quadrotor(Swarm::new(agents.iter().map(|a| self.quadrotor(a)).collect()))
+    }
+
+    fn check(&self, s: &Scenario) -> Result<(), ConfigError> {
+        plant_checks::quadrotor(self, s)
     }
 }
 
@@ -84,6 +98,10 @@ impl PlantKind for KinematicLimits<f64> {
                 .collect(),
         ))
     }
+
+    fn check(&self, s: &Scenario) -> Result<(), ConfigError> {
+        plant_checks::kinematic(self, s)
+    }
 }
 
 impl PlantKind for SlungLoadPlantConfig {
@@ -97,6 +115,10 @@ impl PlantKind for SlungLoadPlantConfig {
 
     fn compare_table(&self) -> CompareTable {
         CompareTable::SlungLoad
+    }
+
+    fn check(&self, s: &Scenario) -> Result<(), ConfigError> {
+        plant_checks::slung_load(self, s)
     }
 }
 
@@ -114,5 +136,9 @@ impl PlantKind for FixedWingLoadFactorConfig {
                 })
                 .collect(),
         ))
+    }
+
+    fn check(&self, s: &Scenario) -> Result<(), ConfigError> {
+        plant_checks::load_factor(self, s)
     }
 }

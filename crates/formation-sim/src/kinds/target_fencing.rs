@@ -4,7 +4,7 @@
 use super::controller_kind::{AgentContext, ControllerKind};
 use crate::ConfigError;
 use crate::agent::AgentController;
-use crate::scenario::TargetFencingConfig;
+use crate::scenario::{Scenario, TargetFencingConfig};
 
 impl ControllerKind for TargetFencingConfig {
     fn name(&self) -> &str {
@@ -13,5 +13,21 @@ impl ControllerKind for TargetFencingConfig {
 
     fn build(&self, ctx: &AgentContext<'_>) -> Result<Box<dyn AgentController>, ConfigError> {
         Ok(Box::new(self.controller(ctx.agent(), ctx.index, ctx.plant, ctx.target)?))
+    }
+
+    /// P3 Assumption 2: every pair starts beyond `2 r_in`.
+    fn start_separation(&self) -> Option<f64> {
+        Some(2.0 * self.body_radius)
+    }
+
+    fn body_radius(&self) -> f64 {
+        self.body_radius
+    }
+
+    fn check(&self, s: &Scenario) -> Result<(), ConfigError> {
+        if s.target.is_none() {
+            return Err(ConfigError::new("target", "`target_fencing` fences a target: add a `[target]` section"));
+        }
+        Ok(())
     }
 }

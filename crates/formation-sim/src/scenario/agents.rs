@@ -6,6 +6,24 @@ use serde::{Deserialize, Serialize};
 use super::simulation_settings::{finite3, positive};
 use crate::ConfigError;
 
+/// The largest start coordinate or formation offset accepted [m]: beyond it a run's
+/// distances lose their metre digits to rounding, and no formation of this field spans it.
+pub const MAX_START_COORDINATE: f64 = 1e6;
+
+/// The largest start speed accepted [m/s], far above any aircraft the plants model.
+pub const MAX_START_SPEED: f64 = 1e4;
+
+/// Refuses a vector with a component beyond [`MAX_START_COORDINATE`].
+fn within_reach(key: &str, v: &[f64; 3]) -> Result<(), ConfigError> {
+    finite3(key, v)?;
+    match v.iter().find(|x| x.abs() > MAX_START_COORDINATE) {
+        Some(x) => {
+            Err(ConfigError::new(key, format!("{x} m is beyond the {MAX_START_COORDINATE:e} m the simulator accepts")))
+        }
+        None => Ok(()),
+    }
+}
+
 /// One drone at the start of the run. The velocity is given either as a vector or as
 /// speed, heading and flight-path angle.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -72,13 +90,20 @@ impl AgentConfig {
     /// Checks the values; paths are relative to this agent's table.
     pub fn validate(&self) -> Result<(), ConfigError> {
         positive("mass", self.mass)?;
-        finite3("position", &self.position)?;
+        within_reach("position", &self.position)?;
         if let Some(o) = &self.formation_offset {
-            finite3("formation_offset", o)?;
+            within_reach("formation_offset", o)?;
         }
         match (self.velocity, self.speed) {
             (Some(v), None) => {
                 finite3("velocity", &v)?;
+                let speed = Vec3::from(v).norm();
+                if speed > MAX_START_SPEED {
+                    return Err(ConfigError::new(
+                        "velocity",
+                        format!("speed {speed:e} m/s is above the {MAX_START_SPEED:e} m/s the simulator accepts"),
+                    ));
+                }
                 if self.heading_deg.is_some() || self.path_angle_deg.is_some() {
                     return Err(ConfigError::new(
                         "velocity",
@@ -89,6 +114,12 @@ impl AgentConfig {
             (None, Some(speed)) => {
                 if !(speed.is_finite() && speed >= 0.0) {
                     return Err(ConfigError::new("speed", format!("must be finite and not negative, got {speed}")));
+                }
+                if speed > MAX_START_SPEED {
+                    return Err(ConfigError::new(
+                        "speed",
+                        format!("{speed:e} m/s is above the {MAX_START_SPEED:e} m/s the simulator accepts"),
+                    ));
                 }
                 for (key, angle) in [("heading_deg", self.heading_deg), ("path_angle_deg", self.path_angle_deg)] {
                     if let Some(a) = angle.filter(|a| !a.is_finite()) {

@@ -62,6 +62,20 @@ pub enum ClaimMetric {
 }
 
 impl ClaimMetric {
+    /// Whether the metric compares drones with each other (pairs, synchronisation), so that
+    /// a one-drone team would meet it for want of a pair.
+    pub fn needs_two_drones(self) -> bool {
+        matches!(
+            self,
+            ClaimMetric::MinPairwiseDistance
+                | ClaimMetric::MaxPairwiseDistance
+                | ClaimMetric::SyncErrorFinal
+                | ClaimMetric::SyncErrorRatio
+                | ClaimMetric::SyncErrorMaxAfter
+                | ClaimMetric::MaxVelocityErrorFinal
+        )
+    }
+
     fn needs_after(self) -> bool {
         matches!(
             self,
