@@ -24,6 +24,8 @@ import numpy as np
 from . import _formation
 from ._formation import (
     AntiWindup,
+    ArgumentError,
+    ArgumentIndexError,
     BarrierPotential,
     CommandError,
     Eso,
@@ -34,6 +36,7 @@ from ._formation import (
     ScenarioError,
     Simulation,
     SimulationError,
+    UnknownScenarioError,
     saturate_norm,
     scenarios,
     shipped_scenario_text,
@@ -54,6 +57,8 @@ __version__: str = _formation.__version__
 
 __all__ = [
     "AntiWindup",
+    "ArgumentError",
+    "ArgumentIndexError",
     "BarrierPotential",
     "CommandError",
     "Eso",
@@ -66,6 +71,7 @@ __all__ = [
     "ScenarioError",
     "Simulation",
     "SimulationError",
+    "UnknownScenarioError",
     "read_log",
     "run",
     "saturate_norm",

@@ -7,11 +7,15 @@ use formation_core::potential::BarrierParams;
 use formation_core::saturation::AntiWindupParams;
 use formation_core::{Message, Received, Vec3};
 use numpy::PyArray1;
-use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
-use crate::convert::{array, vec3};
-use crate::errors::{ParameterError, param_error};
+use crate::convert::{array, triple, vec3};
+use crate::errors::{ParameterError, argument_error, param_error};
+
+/// The ESO's default gains `(l1, l2, l3)` (as documented on the class).
+const DEFAULT_ESO_GAINS: [f64; 3] = [2.0, 0.1, 0.1];
+/// The anti-windup compensator's default initial state `xi(0)` [N].
+const DEFAULT_ANTI_WINDUP_STATE: [f64; 3] = [1.0, 1.0, 1.0];
 
 /// P0's extended state observer of position, velocity and force disturbance of one drone.
 ///
@@ -27,8 +31,12 @@ pub struct Eso {
 #[pymethods]
 impl Eso {
     #[new]
-    #[pyo3(signature = (mass, *, delta = 0.2, l = (2.0, 0.1, 0.1), gain_form = "high_gain"))]
-    fn new(mass: f64, delta: f64, l: (f64, f64, f64), gain_form: &str) -> PyResult<Self> {
+    #[pyo3(
+        signature = (mass, *, delta = 0.2, l = None, gain_form = "high_gain"),
+        text_signature = "(mass, *, delta=0.2, l=(2.0, 0.1, 0.1), gain_form=\"high_gain\")"
+    )]
+    fn new(mass: f64, delta: f64, l: Option<&Bound<'_, PyAny>>, gain_form: &str) -> PyResult<Self> {
+        let l = triple(l, "l", DEFAULT_ESO_GAINS)?;
         let gain_form = match gain_form {
             "high_gain" => EsoGainForm::HighGain,
             "bandwidth" => EsoGainForm::Bandwidth,
@@ -38,7 +46,7 @@ impl Eso {
                 )));
             }
         };
-        let params = EsoParams { delta, l: [l.0, l.1, l.2], gain_form };
+        let params = EsoParams { delta, l, gain_form };
         let inner = formation_core::observer::Eso::new(params, mass).map_err(param_error)?;
         Ok(Self { inner, params })
     }
@@ -124,7 +132,7 @@ impl BarrierPotential {
     /// The distance beyond which `|grad W| < tolerance` [m].
     fn cutoff_distance(&self, tolerance: f64) -> PyResult<f64> {
         if !(tolerance.is_finite() && tolerance > 0.0) {
-            return Err(PyValueError::new_err("`tolerance` must be positive and finite"));
+            return Err(argument_error("tolerance", "`tolerance` must be positive and finite", false));
         }
         Ok(self.inner.cutoff_distance(tolerance))
     }
@@ -141,9 +149,13 @@ pub struct AntiWindup {
 #[pymethods]
 impl AntiWindup {
     #[new]
-    #[pyo3(signature = (*, gain = 0.5, initial = (1.0, 1.0, 1.0), floor = 1e-3))]
-    fn new(gain: f64, initial: (f64, f64, f64), floor: f64) -> PyResult<Self> {
-        let params = AntiWindupParams { gain, initial: [initial.0, initial.1, initial.2], floor };
+    #[pyo3(
+        signature = (*, gain = 0.5, initial = None, floor = 1e-3),
+        text_signature = "(*, gain=0.5, initial=(1.0, 1.0, 1.0), floor=1e-3)"
+    )]
+    fn new(gain: f64, initial: Option<&Bound<'_, PyAny>>, floor: f64) -> PyResult<Self> {
+        let initial = triple(initial, "initial", DEFAULT_ANTI_WINDUP_STATE)?;
+        let params = AntiWindupParams { gain, initial, floor };
         let inner = formation_core::saturation::AntiWindup::new(params).map_err(param_error)?;
         Ok(Self { inner })
     }
@@ -191,10 +203,14 @@ pub fn velocity_consensus<'py>(
     let v_i = vec3(own_velocity, "own_velocity")?;
     let rows: Vec<Bound<'_, PyAny>> = velocities
         .try_iter()
-        .map_err(|_| PyValueError::new_err("`velocities` must be a (K, 3) sequence"))?
+        .map_err(|_| argument_error("velocities", "`velocities` must be a (K, 3) sequence", false))?
         .collect::<PyResult<_>>()?;
     if rows.len() != weights.len() {
-        return Err(PyValueError::new_err(format!("{} velocities for {} weights", rows.len(), weights.len())));
+        return Err(argument_error(
+            "weights",
+            format!("`weights`: {} velocities for {} weights", rows.len(), weights.len()),
+            false,
+        ));
     }
     let received = rows
         .iter()

@@ -7,7 +7,12 @@ use numpy::PyArray1;
 use pyo3::prelude::*;
 
 use crate::convert::{array, triple, vec3};
-use crate::errors::param_error;
+use crate::errors::{argument_error, param_error};
+
+/// The differentiator's default gains `kappa` and `kappa_bar` (as documented on the class).
+const DEFAULT_KAPPA: [f64; 3] = [15.0, 75.0, 125.0];
+/// The differentiator's default substeps per control period.
+const DEFAULT_SUBSTEPS: u8 = 10;
 
 /// P3 eq. (8): the fixed-time differentiator of a target's position, estimating its velocity
 /// and acceleration.
@@ -24,12 +29,36 @@ pub struct FixedTimeDifferentiator {
 #[pymethods]
 impl FixedTimeDifferentiator {
     #[new]
-    #[pyo3(signature = (*, alpha = 0.9, beta = 1.1, kappa = (15.0, 75.0, 125.0), kappa_bar = (15.0, 75.0, 125.0), substeps = 10))]
-    fn new(alpha: f64, beta: f64, kappa: (f64, f64, f64), kappa_bar: (f64, f64, f64), substeps: i64) -> PyResult<Self> {
-        // out of u8: 0, which the Rust check rejects with its own message
-        let substeps = u8::try_from(substeps).unwrap_or(0);
-        let params =
-            FixedTimeDifferentiatorParams { alpha, beta, kappa: triple(kappa), kappa_bar: triple(kappa_bar), substeps };
+    #[pyo3(
+        signature = (*, alpha = 0.9, beta = 1.1, kappa = None, kappa_bar = None, substeps = None),
+        text_signature = "(*, alpha=0.9, beta=1.1, kappa=(15.0, 75.0, 125.0), kappa_bar=(15.0, 75.0, 125.0), substeps=10)"
+    )]
+    fn new(
+        alpha: f64,
+        beta: f64,
+        kappa: Option<&Bound<'_, PyAny>>,
+        kappa_bar: Option<&Bound<'_, PyAny>>,
+        substeps: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        let substeps = match substeps {
+            None => DEFAULT_SUBSTEPS,
+            // an integer out of u8: 0, which the Rust check rejects with its own message
+            Some(s) if s.call_method0("__index__").is_ok() => s.extract::<u8>().unwrap_or(0),
+            Some(s) => {
+                return Err(argument_error(
+                    "substeps",
+                    format!("`substeps` must be an integer, not {}", s.get_type()),
+                    false,
+                ));
+            }
+        };
+        let params = FixedTimeDifferentiatorParams {
+            alpha,
+            beta,
+            kappa: triple(kappa, "kappa", DEFAULT_KAPPA)?,
+            kappa_bar: triple(kappa_bar, "kappa_bar", DEFAULT_KAPPA)?,
+            substeps,
+        };
         let inner = formation_core::observer::FixedTimeDifferentiator::new(params).map_err(param_error)?;
         Ok(Self { inner })
     }
@@ -102,9 +131,10 @@ pub struct DisturbanceObserver {
 impl DisturbanceObserver {
     #[new]
     #[pyo3(signature = (l, *, phi_gain = 0.0))]
-    fn new(l: (f64, f64, f64), phi_gain: f64) -> PyResult<Self> {
-        let inner = formation_core::observer::DisturbanceObserver::new(EdoParams { l: triple(l), phi_gain })
-            .map_err(param_error)?;
+    fn new(l: &Bound<'_, PyAny>, phi_gain: f64) -> PyResult<Self> {
+        let l = triple(Some(l), "l", [0.0; 3])?;
+        let inner =
+            formation_core::observer::DisturbanceObserver::new(EdoParams { l, phi_gain }).map_err(param_error)?;
         Ok(Self { inner })
     }
 

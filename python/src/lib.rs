@@ -7,12 +7,16 @@
 use pyo3::prelude::*;
 
 mod blocks;
+mod checkout;
 mod convert;
 mod errors;
 mod estimator_blocks;
 mod log;
+mod native_run;
+mod open_logs;
 mod performance_blocks;
 mod potential_blocks;
+mod run;
 mod scenario;
 mod sim;
 
@@ -25,17 +29,14 @@ mod shipped {
 fn _formation(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
-    m.add("FormationError", py.get_type::<errors::FormationError>())?;
-    m.add("ScenarioError", py.get_type::<errors::ScenarioError>())?;
-    m.add("SimulationError", py.get_type::<errors::SimulationError>())?;
-    m.add("CommandError", py.get_type::<errors::CommandError>())?;
-    m.add("ParameterError", py.get_type::<errors::ParameterError>())?;
-    m.add("LogError", py.get_type::<errors::LogError>())?;
+    for (name, class) in errors::classes(py)? {
+        m.add(name, class)?;
+    }
     m.add_class::<scenario::Scenario>()?;
     m.add_function(wrap_pyfunction!(scenario::scenarios, m)?)?;
     m.add_function(wrap_pyfunction!(scenario::shipped_scenario_text, m)?)?;
     m.add_class::<sim::Simulation>()?;
-    m.add_function(wrap_pyfunction!(sim::run, m)?)?;
+    m.add_function(wrap_pyfunction!(run::run, m)?)?;
     m.add_class::<blocks::Eso>()?;
     m.add_class::<blocks::BarrierPotential>()?;
     m.add_class::<blocks::AntiWindup>()?;

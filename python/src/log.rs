@@ -164,6 +164,7 @@ impl Log {
 /// `metrics` {`time`, `min_distance`, `sync_error`, `formation_error`: (M,)} and `meta`.
 #[pyfunction]
 pub fn read_log<'py>(py: Python<'py>, path: PathBuf) -> PyResult<Bound<'py, PyDict>> {
+    crate::open_logs::refuse_open(&path)?;
     let log = py.detach(|| read(&path)).map_err(LogError::new_err)?;
     let (t, n) = (log.times.len(), log.agents);
     let d = PyDict::new(py);

@@ -6,11 +6,10 @@
 use formation_core::ObstacleReading;
 use formation_core::potential::{CollisionConnectivityParams, ObstaclePotentialParams};
 use numpy::PyArray1;
-use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
 use crate::convert::{array, rows, vec3};
-use crate::errors::param_error;
+use crate::errors::{argument_error, param_error};
 
 /// P3 eqs. (16)-(17): the collision-avoidance and connectivity potential of a pair.
 ///
@@ -105,7 +104,11 @@ impl ObstaclePotential {
     ) -> PyResult<ObstacleTermTuple<'py>> {
         let normals = rows(normals, "normals")?;
         if normals.len() != distances.len() {
-            return Err(PyValueError::new_err(format!("{} normals for {} distances", normals.len(), distances.len())));
+            return Err(argument_error(
+                "normals",
+                format!("`normals`: {} normals for {} distances", normals.len(), distances.len()),
+                false,
+            ));
         }
         let readings: Vec<ObstacleReading<f64>> =
             distances.iter().zip(&normals).map(|(&distance, &normal)| ObstacleReading { distance, normal }).collect();

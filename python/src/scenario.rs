@@ -2,13 +2,15 @@
 
 use std::path::PathBuf;
 
-use pyo3::exceptions::PyKeyError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::convert::{from_toml, to_toml};
-use crate::errors::scenario_error;
+use crate::convert::{count, from_toml, to_toml};
+use crate::errors::{UnknownScenarioError, keyed_scenario_error, scenario_error};
 use crate::shipped::SHIPPED;
+
+/// How a scenario built from a dict is named in errors and logs.
+const DICT: &str = "<dict>";
 
 /// A validated scenario: what to simulate, with what, and which claims to check.
 ///
@@ -24,13 +26,15 @@ pub struct Scenario {
 }
 
 impl Scenario {
+    /// Parses and validates `text` with the GIL released (a large swarm takes a while).
     fn parse(py: Python<'_>, text: &str, file: &str) -> PyResult<Self> {
-        formation_sim::Scenario::from_toml(text, file)
+        py.detach(|| formation_sim::Scenario::from_toml(text, file))
             .map(|inner| Self { inner, source: file.to_string() })
-            .map_err(|e| scenario_error(py, &e))
+            .map_err(|e| scenario_error(&e))
     }
 
-    /// The scenario with overrides applied, validated again (errors located in its TOML).
+    /// The scenario with overrides applied, validated again; a refused value is named by
+    /// its key path and the argument that set it (no line: the value is in no file).
     pub fn with_overrides(&self, py: Python<'_>, seed: Option<u64>, duration: Option<f64>) -> PyResult<Self> {
         let mut s = self.inner.clone();
         if let Some(seed) = seed {
@@ -42,10 +46,45 @@ impl Scenario {
         if seed.is_none() && duration.is_none() {
             return Ok(self.clone());
         }
-        let text = s.to_toml();
-        s.validated(&text, &self.source)
-            .map(|inner| Self { inner, source: self.source.clone() })
-            .map_err(|e| scenario_error(py, &e))
+        let source = &self.source;
+        py.detach(|| {
+            let text = s.to_toml();
+            s.validated(&text, source)
+        })
+        .map(|inner| Self { inner, source: self.source.clone() })
+        .map_err(|e| unlocated(&e, &self.source, &OVERRIDES))
+    }
+
+    /// `with_overrides` for Python arguments: `seed` must be a non-negative integer.
+    pub fn with_arguments(
+        &self,
+        py: Python<'_>,
+        seed: Option<&Bound<'_, PyAny>>,
+        duration: Option<f64>,
+    ) -> PyResult<Self> {
+        let seed = seed.map(|s| count(s, "seed")).transpose()?;
+        self.with_overrides(py, seed, duration)
+    }
+}
+
+/// The keys that `seed=` and `duration=` override, with the argument names.
+const OVERRIDES: [(&str, &str); 2] = [("simulation.seed", "seed"), ("simulation.duration", "duration")];
+
+/// A scenario error from a text the user never saw (a dict, overrides): named by the key
+/// path and `source`, with the argument that set the key when it is one of `arguments`.
+fn unlocated(e: &formation_sim::ScenarioError, source: &str, arguments: &[(&str, &str)]) -> PyErr {
+    let formation_sim::ScenarioError::Invalid { key, message, .. } = e else {
+        return scenario_error(e);
+    };
+    match arguments.iter().find(|(k, _)| k == key) {
+        Some((_, argument)) => {
+            let err = keyed_scenario_error(source, key, &format!("{message} (the `{argument}` argument)"));
+            Python::attach(|py| {
+                let _ = err.value(py).setattr("argument", *argument);
+            });
+            err
+        }
+        None => keyed_scenario_error(source, key, message),
     }
 }
 
@@ -61,8 +100,9 @@ impl Scenario {
     #[staticmethod]
     fn from_file(py: Python<'_>, path: PathBuf) -> PyResult<Self> {
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(&path)
-            .map_err(|source| scenario_error(py, &formation_sim::ScenarioError::Io { path: path.clone(), source }))?;
+        let text = py
+            .detach(|| std::fs::read_to_string(&path))
+            .map_err(|source| scenario_error(&formation_sim::ScenarioError::Io { path: path.clone(), source }))?;
         Self::parse(py, &text, &file)
     }
 
@@ -74,13 +114,16 @@ impl Scenario {
     }
 
     /// Builds and validates a scenario from a dict shaped like the TOML file
-    /// (`None` values are left out, as absent keys).
+    /// (`None` values are left out, as absent keys). Errors name the key path
+    /// (`simulation.duration`, `agents[2].mass`); `line` and `column` are None.
     #[staticmethod]
     fn from_dict(py: Python<'_>, d: &Bound<'_, PyDict>) -> PyResult<Self> {
         let value = to_toml(d.as_any(), "", 0)?;
         let text = toml::to_string_pretty(&value)
-            .map_err(|e| crate::errors::ScenarioError::new_err(format!("<dict>: cannot express as TOML: {e}")))?;
-        Self::parse(py, &text, "<dict>")
+            .map_err(|e| keyed_scenario_error(DICT, "", &format!("cannot express as TOML: {e}")))?;
+        py.detach(|| formation_sim::Scenario::from_toml(&text, DICT))
+            .map(|inner| Self { inner, source: DICT.to_string() })
+            .map_err(|e| unlocated(&e, DICT, &[]))
     }
 
     /// The scenario as a dict of plain Python values (round-trips through `from_dict`).
@@ -143,10 +186,11 @@ impl Scenario {
         self.inner.simulation.seed
     }
 
-    /// The same scenario with another seed and/or duration, validated.
+    /// The same scenario with another seed and/or duration, validated; a refused value
+    /// raises `ScenarioError` naming its key (`simulation.duration`) and the argument.
     #[pyo3(signature = (*, seed = None, duration = None))]
-    fn replace(&self, py: Python<'_>, seed: Option<u64>, duration: Option<f64>) -> PyResult<Self> {
-        self.with_overrides(py, seed, duration)
+    fn replace(&self, py: Python<'_>, seed: Option<&Bound<'_, PyAny>>, duration: Option<f64>) -> PyResult<Self> {
+        self.with_arguments(py, seed, duration)
     }
 
     fn __eq__(&self, other: &Self) -> bool {
@@ -187,6 +231,6 @@ pub fn scenarios() -> Vec<&'static str> {
 pub fn shipped_scenario_text(name: &str) -> PyResult<&'static str> {
     let file = file_name(name);
     SHIPPED.iter().find(|(f, _)| *f == file).map(|(_, text)| *text).ok_or_else(|| {
-        PyKeyError::new_err(format!("no shipped scenario `{name}`; there are: {}", scenarios().join(", ")))
+        UnknownScenarioError::new_err(format!("no shipped scenario `{name}`; there are: {}", scenarios().join(", ")))
     })
 }

@@ -1,135 +1,44 @@
-//! `formation.run` and `formation.Simulation`: whole runs and gym-like stepping, with the
-//! GIL released while Rust runs.
+//! `formation.Simulation`: gym-like stepping, one control period or many at a time, with
+//! the GIL released while Rust runs.
 
 use std::path::PathBuf;
-use std::sync::Mutex;
 
 use formation_core::{Actuation, Vec3};
-use formation_sim::{RunOptions, SimError, Summary};
 use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
-use pyo3::exceptions::{PyIndexError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::errors::{CommandError, sim_error};
+use crate::checkout::Checkout;
+use crate::convert::{count, index};
+use crate::errors::{CommandError, SimulationError};
+use crate::native_run::NativeRun;
+use crate::run::summary_dict;
 use crate::scenario::Scenario;
-
-/// The per-period samples of a run, agent-major rows.
-#[derive(Default)]
-struct History {
-    agents: usize,
-    times: Vec<f64>,
-    positions: Vec<f64>,
-    velocities: Vec<f64>,
-    commands: Vec<f64>,
-    estimates: Vec<f64>,
-}
-
-impl History {
-    fn new(agents: usize) -> Self {
-        Self { agents, ..Self::default() }
-    }
-
-    /// Samples the control period that `sim` has just done.
-    fn sample(&mut self, sim: &formation_sim::Simulation) {
-        self.times.push(sim.time() - sim.scenario().simulation.control_period);
-        for (c, d) in sim.commands().iter().zip(sim.disturbance_estimates()) {
-            self.commands.extend(c.as_vec3().iter());
-            self.estimates.extend(d.unwrap_or(Vec3::from_element(f64::NAN)).iter());
-        }
-    }
-
-    fn into_dict<'py>(self, py: Python<'py>, d: &Bound<'py, PyDict>) -> PyResult<()> {
-        let (t, n) = (self.times.len(), self.agents);
-        d.set_item("times", PyArray1::from_vec(py, self.times))?;
-        for (name, v) in [
-            ("positions", self.positions),
-            ("velocities", self.velocities),
-            ("commands", self.commands),
-            ("disturbance_estimates", self.estimates),
-        ] {
-            d.set_item(name, PyArray1::from_vec(py, v).reshape([t, n, 3])?)?;
-        }
-        Ok(())
-    }
-}
-
-/// Steps `sim` to its end, sampling every `every` periods.
-fn run_to_end(sim: &mut formation_sim::Simulation, history: &mut History, every: u64) -> Result<(), SimError> {
-    while !sim.is_finished() {
-        let (done, _) = sim.progress();
-        let keep = done.is_multiple_of(every);
-        if keep {
-            for i in 0..history.agents {
-                let s = sim.own_state(i);
-                history.positions.extend(s.position.iter());
-                history.velocities.extend(s.velocity.iter());
-            }
-        }
-        sim.step()?;
-        if keep {
-            history.sample(sim);
-        }
-    }
-    Ok(())
-}
-
-/// Runs `scenario` to its end and returns the raw result dict (wrapped by `formation.run`).
-#[pyfunction]
-#[pyo3(signature = (scenario, *, seed = None, duration = None, record_every = 1, log = None))]
-pub fn run<'py>(
-    py: Python<'py>,
-    scenario: &Scenario,
-    seed: Option<u64>,
-    duration: Option<f64>,
-    record_every: u64,
-    log: Option<PathBuf>,
-) -> PyResult<Bound<'py, PyDict>> {
-    if record_every == 0 {
-        return Err(PyValueError::new_err("`record_every` must be at least 1"));
-    }
-    let s = scenario.with_overrides(py, seed, duration)?;
-    let n = s.inner.agents.len();
-    let source = s.source.clone();
-    let outcome = py.detach(move || -> Result<(History, Summary, Vec<[f64; 4]>), SimError> {
-        let mut sim = formation_sim::Simulation::new(s.inner, &source, RunOptions { log })?;
-        let mut history = History::new(n);
-        run_to_end(&mut sim, &mut history, record_every)?;
-        let series = sim
-            .metrics()
-            .series()
-            .iter()
-            .map(|p| [p.time, p.min_distance, p.sync_error, p.disturbance_error])
-            .collect();
-        Ok((history, sim.finish()?, series))
-    });
-    let (history, summary, series) = outcome.map_err(|e| sim_error(py, &e))?;
-    let d = PyDict::new(py);
-    history.into_dict(py, &d)?;
-    d.set_item("summary", summary_dict(py, &summary)?)?;
-    let columns = ["time", "min_distance", "sync_error", "disturbance_error"];
-    let series_dict = PyDict::new(py);
-    for (k, name) in columns.iter().enumerate() {
-        series_dict.set_item(name, PyArray1::from_vec(py, series.iter().map(|p| p[k]).collect()))?;
-    }
-    d.set_item("series", series_dict)?;
-    Ok(d)
-}
-
-/// The summary as a dict (via its JSON, so the keys are those of `summary.json`).
-fn summary_dict<'py>(py: Python<'py>, summary: &Summary) -> PyResult<Bound<'py, PyAny>> {
-    let json = serde_json::to_string(summary).map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
-    py.import("json")?.call_method1("loads", (json,))
-}
 
 /// A simulation stepped from Python, gym-like.
 ///
-/// `Simulation(scenario, *, seed=None, duration=None)`; `step()` advances one control
-/// period with the on-board controllers, `step(n)` n periods, `step(commands=array)` one
-/// period with the (N, 3) commands given instead, through the same plant.
+/// `Simulation(scenario, *, seed=None, duration=None, log=None)`; `step()` advances one
+/// control period with the on-board controllers, `step(n)` n periods, `step(commands=array)`
+/// one period with the (N, 3) commands given instead, through the same plant.
+///
+/// End of the run: `step(n)` stops at the scenario's end (`steps_total` periods), so it may
+/// do fewer than `n` periods (`steps_done` says how many were done); stepping once
+/// `finished` is true raises `SimulationError`. Call `summary()` then, or build a new
+/// `Simulation` (a longer `duration=`) to go on.
+///
+/// Threads: every call runs in Rust with the GIL released. One `Simulation` used from
+/// several threads serialises them: a call waits until another thread's call on it has
+/// returned (the interpreter stays responsive meanwhile, and Ctrl-C ends the wait).
+///
+/// Ctrl-C: a long `step(n)` checks for signals every 50 ms and raises `KeyboardInterrupt`,
+/// stopping between two periods; the simulation is intact and can be stepped on or
+/// summarised.
+///
+/// Log: `log=` writes the MCAP recording, complete once `summary()` is called or the
+/// `Simulation` is deleted; `read_log` of it before then raises `LogError` saying so.
 #[pyclass(module = "formation")]
 pub struct Simulation {
-    inner: Mutex<Option<formation_sim::Simulation>>,
+    inner: Checkout<NativeRun>,
     agents: usize,
     /// how a row of `commands` is read: the plant's own input variables
     command_kind: CommandKind,
@@ -162,13 +71,19 @@ impl CommandKind {
     }
 }
 
+/// Every use of a `Simulation` after its `summary()`.
+fn summarised() -> PyErr {
+    SimulationError::new_err("the simulation is finished: `summary()` was called; make a new `Simulation` to run again")
+}
+
 impl Simulation {
-    fn with<R>(&self, f: impl FnOnce(&mut formation_sim::Simulation) -> PyResult<R>) -> PyResult<R> {
-        let mut guard = self.inner.lock().map_err(|_| PyRuntimeError::new_err("the simulation is poisoned"))?;
-        match guard.as_mut() {
-            Some(sim) => f(sim),
-            None => Err(PyRuntimeError::new_err("the simulation is finished (`summary()` was called)")),
-        }
+    /// `f` on the native simulation, with the GIL released, after any other thread's call.
+    fn with<R: Send>(
+        &self,
+        py: Python<'_>,
+        f: impl FnOnce(&mut formation_sim::Simulation) -> PyResult<R> + Send,
+    ) -> PyResult<R> {
+        self.inner.with(py, |run| f(run.sim_mut()))
     }
 
     /// Numbers per command row: four on the quadrotor, else three.
@@ -222,16 +137,15 @@ impl Simulation {
     fn new(
         py: Python<'_>,
         scenario: &Scenario,
-        seed: Option<u64>,
+        seed: Option<&Bound<'_, PyAny>>,
         duration: Option<f64>,
         log: Option<PathBuf>,
     ) -> PyResult<Self> {
-        let s = scenario.with_overrides(py, seed, duration)?;
+        let s = scenario.with_arguments(py, seed, duration)?;
         let agents = s.inner.agents.len();
         let command_kind = CommandKind::of_plant(s.inner.plant.name());
-        let sim =
-            formation_sim::Simulation::new(s.inner, &s.source, RunOptions { log }).map_err(|e| sim_error(py, &e))?;
-        Ok(Self { inner: Mutex::new(Some(sim)), agents, command_kind })
+        let run = py.detach(move || NativeRun::new(s.inner, &s.source, log))?;
+        Ok(Self { inner: Checkout::new(run, summarised), agents, command_kind })
     }
 
     /// Advances `n` control periods with the on-board controllers, or one period with
@@ -241,30 +155,27 @@ impl Simulation {
     /// their place. They pass through the same limits as the on-board controllers' commands: the
     /// controller's own (P0: `F_max` on the manoeuvring force, by its saturation scope), then the
     /// plant's (P1's Table 1 rates and bounds, the quadrotor's rotor thrust and torques).
-    /// Returns the simulated time [s].
-    #[pyo3(signature = (n = 1, *, commands = None))]
-    fn step(&self, py: Python<'_>, n: u64, commands: Option<&Bound<'_, PyAny>>) -> PyResult<f64> {
+    ///
+    /// Stops at the scenario's end: at most `steps_total - steps_done` periods are done, and
+    /// stepping a finished simulation raises `SimulationError`. Ctrl-C raises
+    /// `KeyboardInterrupt` between two periods. Returns the simulated time [s].
+    #[pyo3(signature = (n = None, *, commands = None), text_signature = "($self, n=1, *, commands=None)")]
+    fn step(&self, py: Python<'_>, n: Option<&Bound<'_, PyAny>>, commands: Option<&Bound<'_, PyAny>>) -> PyResult<f64> {
+        let n = n.map(|n| count(n, "n")).transpose()?.unwrap_or(1);
         let commands = commands.map(|c| self.commands_from(c)).transpose()?;
         if commands.is_some() && n != 1 {
             return Err(CommandError::new_err("with `commands`, `step` advances one period (n = 1)"));
         }
-        self.with(|sim| {
-            py.detach(|| {
-                for _ in 0..n {
-                    sim.step_with(commands.as_deref())?;
-                }
-                Ok(sim.time())
-            })
-            .map_err(|e: SimError| sim_error(py, &e))
-        })
+        self.inner.with(py, |run| run.advance(n, commands.as_deref()))
     }
 
     /// What drone `i` observes now: a dict with `time`, `position`, `velocity`, `attitude`,
     /// `received` (the messages that reached it: `sender`, `stamp`, `weight`, `position`,
     /// `velocity`, `shared`) and `sensed` (`id`, `relative_position`, `relative_velocity`).
-    fn observation<'py>(&self, py: Python<'py>, i: usize) -> PyResult<Bound<'py, PyDict>> {
-        let obs = self.with(|sim| {
-            sim.observation(i).ok_or_else(|| PyIndexError::new_err(format!("no agent {i} (there are {})", self.agents)))
+    fn observation<'py>(&self, py: Python<'py>, i: &Bound<'_, PyAny>) -> PyResult<Bound<'py, PyDict>> {
+        let i = index(i, "i", "drones", self.agents)?;
+        let obs = self.with(py, |sim| {
+            sim.observation(i).ok_or_else(|| crate::errors::argument_error("i", format!("no drone {i}"), true))
         })?;
         let d = PyDict::new(py);
         let v = |x: &Vec3<f64>| PyArray1::from_slice(py, x.as_slice());
@@ -304,7 +215,8 @@ impl Simulation {
 
     /// The plant's whole state vector (1-D; per agent, the plant's own layout).
     fn state<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        self.with(|sim| Ok(PyArray1::from_slice(py, sim.state())))
+        let state = self.with(py, |sim| Ok(sim.state().to_vec()))?;
+        Ok(PyArray1::from_vec(py, state))
     }
 
     /// Positions [m], shape (N, 3).
@@ -321,7 +233,7 @@ impl Simulation {
     /// `[thrust, torque_x, torque_y, torque_z]` on the quadrotor.
     fn commands<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let width = self.width();
-        let flat: Vec<f64> = self.with(|sim| {
+        let flat: Vec<f64> = self.with(py, |sim| {
             Ok(sim
                 .commands()
                 .iter()
@@ -341,7 +253,7 @@ impl Simulation {
 
     /// The observers' disturbance estimates [N], shape (N, 3) (NaN rows without observer).
     fn disturbance_estimates<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let flat: Vec<f64> = self.with(|sim| {
+        let flat: Vec<f64> = self.with(py, |sim| {
             Ok(sim
                 .disturbance_estimates()
                 .iter()
@@ -353,8 +265,8 @@ impl Simulation {
 
     /// Simulated time [s].
     #[getter]
-    fn time(&self) -> PyResult<f64> {
-        self.with(|sim| Ok(sim.time()))
+    fn time(&self, py: Python<'_>) -> PyResult<f64> {
+        self.with(py, |sim| Ok(sim.time()))
     }
 
     /// Number of drones.
@@ -365,32 +277,27 @@ impl Simulation {
 
     /// Control periods done.
     #[getter]
-    fn steps_done(&self) -> PyResult<u64> {
-        self.with(|sim| Ok(sim.progress().0))
+    fn steps_done(&self, py: Python<'_>) -> PyResult<u64> {
+        self.with(py, |sim| Ok(sim.progress().0))
     }
 
     /// Control periods of the whole scenario.
     #[getter]
-    fn steps_total(&self) -> PyResult<u64> {
-        self.with(|sim| Ok(sim.progress().1))
+    fn steps_total(&self, py: Python<'_>) -> PyResult<u64> {
+        self.with(py, |sim| Ok(sim.progress().1))
     }
 
-    /// True once the scenario's duration is reached (stepping further is allowed).
+    /// True once the scenario's duration is reached (stepping further raises `SimulationError`).
     #[getter]
-    fn finished(&self) -> PyResult<bool> {
-        self.with(|sim| Ok(sim.is_finished()))
+    fn finished(&self, py: Python<'_>) -> PyResult<bool> {
+        self.with(py, |sim| Ok(sim.is_finished()))
     }
 
     /// Closes the log and returns the summary of the run so far (metrics, claims) as a dict;
     /// the simulation cannot be stepped afterwards.
     fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let sim = self
-            .inner
-            .lock()
-            .map_err(|_| PyRuntimeError::new_err("the simulation is poisoned"))?
-            .take()
-            .ok_or_else(|| PyRuntimeError::new_err("the simulation is finished (`summary()` was called)"))?;
-        let summary = sim.finish().map_err(|e| sim_error(py, &e))?;
+        let run = self.inner.take(py)?;
+        let summary = py.detach(move || run.finish())?;
         summary_dict(py, &summary)
     }
 }
@@ -401,8 +308,9 @@ impl Simulation {
         py: Python<'py>,
         field: fn(&formation_core::OwnState<f64>) -> Vec3<f64>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let flat: Vec<f64> = self.with(|sim| {
-            Ok((0..self.agents).flat_map(|i| field(&sim.own_state(i)).iter().copied().collect::<Vec<_>>()).collect())
+        let agents = self.agents;
+        let flat: Vec<f64> = self.with(py, |sim| {
+            Ok((0..agents).flat_map(|i| field(&sim.own_state(i)).iter().copied().collect::<Vec<_>>()).collect())
         })?;
         Ok(PyArray1::from_vec(py, flat).reshape([self.agents, 3])?.into_any())
     }

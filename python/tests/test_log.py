@@ -62,3 +62,33 @@ def test_a_log_without_a_load_has_no_payload(tmp_path, p0_short):
     path = tmp_path / "p0.mcap"
     formation.run(p0_short, log=path)
     assert formation.read_log(path).payload is None
+
+
+def test_the_log_of_a_running_simulation_says_when_it_is_readable(tmp_path, p0_short):
+    path = tmp_path / "run.mcap"
+    sim = formation.Simulation(p0_short, log=path)
+    sim.step(50)
+    with pytest.raises(formation.LogError, match=r"still running.*`summary\(\)`"):
+        formation.read_log(path)
+    sim.summary()
+    assert len(formation.read_log(path).times) == 5  # 0.5 s at the 0.1 s record period
+
+
+def test_a_simulation_deleted_unsummarised_closes_its_log(tmp_path, p0_short):
+    path = tmp_path / "run.mcap"
+    sim = formation.Simulation(p0_short, log=path)
+    sim.step(30)
+    del sim
+    assert len(formation.read_log(path).times) == 3
+
+
+def test_two_runs_of_one_process_cannot_write_one_log(tmp_path, p0_short):
+    path = tmp_path / "run.mcap"
+    sim = formation.Simulation(p0_short, log=path)
+    sim.step()
+    with pytest.raises(formation.ArgumentError, match="`log`.*another run") as e:
+        formation.run(p0_short, log=tmp_path / "." / "run.mcap")
+    assert e.value.argument == "log"
+    sim.summary()
+    formation.run(p0_short, log=path)  # free again once the first is closed
+    assert len(formation.read_log(path).times) == 30

@@ -116,3 +116,27 @@ def test_quadrotor_thrust_beyond_the_rotors_is_clamped_by_the_plant():
     # max thrust is thrust_to_weight (2) times the weight: at most 1 g up beyond hover per period
     dv = sim.velocities()[:, 2] - before
     assert (dv <= 9.81 * 0.002 * 1.01).all(), dv
+
+
+def test_stepping_stops_at_the_end_and_then_raises():
+    """`step(n)` past the end does the periods left, not more; a finished run refuses a step."""
+    sim = formation.Simulation(formation.Scenario.shipped("p0_collision_free_formation"), duration=1.0)
+    assert sim.steps_total == 100
+    assert sim.step(2000) == pytest.approx(1.0)
+    assert sim.steps_done == 100 and sim.time == pytest.approx(1.0) and sim.finished
+    with pytest.raises(formation.SimulationError, match="the run is over: 100 of 100"):
+        sim.step()
+    with pytest.raises(formation.SimulationError, match="the run is over"):
+        sim.step(commands=np.zeros((10, 3)))
+    assert sim.step(0) == pytest.approx(1.0)
+    assert sim.steps_done == 100
+    assert sim.summary()["simulated_time"] == pytest.approx(1.0)
+
+
+def test_stepping_to_the_end_in_pieces_matches_a_run(p0_short, p0_run):
+    sim = formation.Simulation(p0_short)
+    while not sim.finished:
+        sim.step(7)
+    assert sim.steps_done == sim.steps_total == len(p0_run.times)
+    np.testing.assert_array_equal(sim.commands(), p0_run.commands[-1])
+    assert sim.summary() == p0_run.summary
