@@ -14,22 +14,38 @@ _Path = Union[str, os.PathLike]
 class FormationError(Exception):
     """Base class of every error of ``formation``."""
 
-class ScenarioError(FormationError):
-    """A scenario that cannot be used; the message is the CLI's (``file:line:column: `key`: why``)."""
+class ScenarioError(FormationError, ValueError):
+    """A scenario that cannot be used; the message is the CLI's (``file:line:column: `key`: why``),
+    or ``source: `key`: why`` (``line`` None) for a dict or an override, which no file locates."""
 
     file: Optional[str]
     key: Optional[str]
     line: Optional[int]
     column: Optional[int]
+    #: for a refused override: the argument that set ``key`` (``"duration"``, ``"seed"``)
+    argument: str
 
-class SimulationError(FormationError):
-    """A run that cannot be built or went wrong (diverged, integration failed, log not written)."""
+class UnknownScenarioError(ScenarioError, KeyError):
+    """No shipped scenario of that name; the message lists the shipped names."""
 
-class CommandError(FormationError):
+class SimulationError(FormationError, RuntimeError):
+    """A run that cannot be built, went wrong (diverged, integration failed, log not written)
+    or is over (stepped past its end, or used after ``summary()``)."""
+
+class CommandError(FormationError, ValueError):
     """Commands given to ``Simulation.step`` that cannot be applied."""
 
-class ParameterError(FormationError):
+class ParameterError(FormationError, ValueError):
     """Parameters refused by a controller block's constructor."""
+
+class ArgumentError(FormationError, ValueError):
+    """An argument of a ``formation`` call that cannot be used; the message names it."""
+
+    #: the argument's name
+    argument: str
+
+class ArgumentIndexError(ArgumentError, IndexError):
+    """An index argument out of range (``Simulation.observation(i)``)."""
 
 class LogError(FormationError):
     """An MCAP log that cannot be read."""
@@ -99,7 +115,13 @@ def run(
     """Runs ``scenario`` to its end; the raw dict that ``formation.run`` wraps."""
 
 class Simulation:
-    """A simulation stepped from Python, gym-like."""
+    """A simulation stepped from Python, gym-like.
+
+    ``step(n)`` stops at the scenario's end; stepping once ``finished`` raises
+    ``SimulationError``. One ``Simulation`` used from several threads serialises their calls
+    (each runs with the GIL released). Ctrl-C raises ``KeyboardInterrupt`` within 50 ms of
+    native work, between two periods, the simulation intact. The ``log=`` file is complete
+    once ``summary()`` is called or the ``Simulation`` is deleted."""
 
     def __init__(
         self,
@@ -111,7 +133,9 @@ class Simulation:
     ) -> None: ...
     def step(self, n: int = 1, *, commands: Optional[npt.ArrayLike] = None) -> float:
         """Advances ``n`` periods with the on-board controllers, or one period with the (N, 3)
-        ``commands`` in their place; returns the simulated time [s]."""
+        ``commands`` in their place, stopping at the scenario's end (so possibly fewer than
+        ``n``; ``steps_done`` counts them); returns the simulated time [s]. Raises
+        ``SimulationError`` when the run is already finished."""
     def observation(self, i: int) -> Dict[str, Any]:
         """What drone ``i`` observes now: own state, received messages, sensed neighbours."""
     def state(self) -> npt.NDArray[np.float64]:
@@ -140,7 +164,7 @@ class Simulation:
         """Control periods of the whole scenario."""
     @property
     def finished(self) -> bool:
-        """True once the scenario's duration is reached."""
+        """True once the scenario's duration is reached (a further ``step`` raises)."""
 
 class Eso:
     """P0's extended state observer of position, velocity and force disturbance."""
@@ -150,7 +174,7 @@ class Eso:
         mass: float,
         *,
         delta: float = 0.2,
-        l: Tuple[float, float, float] = (2.0, 0.1, 0.1),
+        l: _Vec3 = (2.0, 0.1, 0.1),
         gain_form: str = "high_gain",
     ) -> None: ...
     def update(self, position: _Vec3, acceleration: _Vec3, dt: float) -> bool:
@@ -185,7 +209,7 @@ class AntiWindup:
     """P0's anti-windup compensator."""
 
     def __init__(
-        self, *, gain: float = 0.5, initial: Tuple[float, float, float] = (1.0, 1.0, 1.0), floor: float = 1e-3
+        self, *, gain: float = 0.5, initial: _Vec3 = (1.0, 1.0, 1.0), floor: float = 1e-3
     ) -> None: ...
     def update(self, velocity: _Vec3, deficiency: _Vec3, dt: float) -> bool:
         """Advances the state by ``dt``; False (state kept) on a non-finite input."""
@@ -215,8 +239,8 @@ class FixedTimeDifferentiator:
         *,
         alpha: float = 0.9,
         beta: float = 1.1,
-        kappa: Tuple[float, float, float] = (15.0, 75.0, 125.0),
-        kappa_bar: Tuple[float, float, float] = (15.0, 75.0, 125.0),
+        kappa: _Vec3 = (15.0, 75.0, 125.0),
+        kappa_bar: _Vec3 = (15.0, 75.0, 125.0),
         substeps: int = 10,
     ) -> None: ...
     def update(self, measured: _Vec3, dt: float) -> bool:
@@ -281,7 +305,7 @@ class RangeWeight:
 class DisturbanceObserver:
     """P2's extended disturbance observer (EDO) of three second-order channels."""
 
-    def __init__(self, l: Tuple[float, float, float], *, phi_gain: float = 0.0) -> None: ...
+    def __init__(self, l: _Vec3, *, phi_gain: float = 0.0) -> None: ...
     def warm_start(self, rate: _Vec3) -> None:
         """Starts the rate estimate at the measured rate."""
     def update(
