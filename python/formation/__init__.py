@@ -10,7 +10,8 @@ Load a scenario, run it or step it, get numpy arrays back::
 
 Everything runs in Rust (``formation._formation``); this module only re-exports it and
 wraps the raw results in small classes. Errors are :class:`FormationError` subclasses
-with the messages of the ``formation`` command line.
+with the messages of the ``formation`` command line, each also the builtin exception that
+fits (``ValueError``, ``IndexError``, ``KeyError``, ``RuntimeError``).
 """
 
 from __future__ import annotations
@@ -148,8 +149,11 @@ def run(
 
     ``seed`` and ``duration`` override the scenario's; trajectories are sampled every
     ``record_every`` control periods; ``log`` writes the MCAP recording there, as
-    ``formation run`` does. Raises :class:`ScenarioError` for refused overrides and
-    :class:`SimulationError` when the run diverges.
+    ``formation run`` does. Raises :class:`ScenarioError` for refused overrides,
+    :class:`ArgumentError` for a refused argument (a negative ``seed``, ``record_every < 1``,
+    a ``log`` another run of this process is writing) and :class:`SimulationError` when the
+    run diverges. Ctrl-C raises ``KeyboardInterrupt`` within a fraction of a second; the log
+    is closed first and reads back up to where the run stopped.
     """
     raw = _formation.run(scenario, seed=seed, duration=duration, record_every=record_every, log=log)
     return RunResult(**raw)
