@@ -36,11 +36,16 @@ def p0_with(n: int) -> formation.Scenario:
     return formation.Scenario.from_dict(d)
 
 
+def long_enough(scenario: formation.Scenario, steps: int) -> float:
+    """A duration [s] that holds `steps` control periods (stepping stops at the end)."""
+    return max(scenario.duration, (steps + 1) * scenario.control_period)
+
+
 def per_step(scenario: formation.Scenario, steps: int, repeat: int, python_loop: bool) -> float:
     """Best-of-`repeat` seconds per step, each on a fresh simulation after 50 warm-up steps."""
     best = float("inf")
     for _ in range(repeat):
-        sim = formation.Simulation(scenario)
+        sim = formation.Simulation(scenario, duration=long_enough(scenario, steps + 50))
         sim.step(50)
         if python_loop:
             step = sim.step
@@ -60,7 +65,7 @@ def per_step_commands(scenario: formation.Scenario, steps: int, repeat: int) -> 
     """Best-of-`repeat` seconds per `step(commands=...)` with a fixed (N, 3) array."""
     best = float("inf")
     for _ in range(repeat):
-        sim = formation.Simulation(scenario)
+        sim = formation.Simulation(scenario, duration=long_enough(scenario, steps + 1))
         sim.step()
         commands = sim.commands()
         t0 = time.perf_counter()
