@@ -22,8 +22,9 @@ class ScenarioError(FormationError, ValueError):
     key: Optional[str]
     line: Optional[int]
     column: Optional[int]
-    #: for a refused override: the argument that set ``key`` (``"duration"``, ``"seed"``)
-    argument: str
+    #: the argument that set ``key`` for a refused override (``"duration"``, ``"seed"``),
+    #: ``"name"`` for an unknown shipped name, else None
+    argument: Optional[str]
 
 class UnknownScenarioError(ScenarioError, KeyError):
     """No shipped scenario of that name; the message lists the shipped names."""

@@ -163,7 +163,8 @@ pub fn argument_error(argument: &str, message: impl Into<String>, index: bool) -
     err
 }
 
-/// Sets `file`, `key`, `line` and `column` on a `ScenarioError`.
+/// Sets `file`, `key`, `line` and `column` on a `ScenarioError`, and `argument` to None
+/// (an override's error sets it afterwards).
 fn locate(err: &PyErr, file: Option<String>, key: Option<String>, line: Option<usize>, column: Option<usize>) {
     Python::attach(|py| {
         let value = err.value(py);
@@ -171,7 +172,18 @@ fn locate(err: &PyErr, file: Option<String>, key: Option<String>, line: Option<u
         let _ = value.setattr("key", key);
         let _ = value.setattr("line", line);
         let _ = value.setattr("column", column);
+        let _ = value.setattr("argument", None::<&str>);
     });
+}
+
+/// `UnknownScenarioError` for the shipped scenario `name`, with `argument` = `"name"`.
+pub fn unknown_scenario(message: String) -> PyErr {
+    let err = UnknownScenarioError::new_err(message);
+    locate(&err, None, None, None, None);
+    Python::attach(|py| {
+        let _ = err.value(py).setattr("argument", "name");
+    });
+    err
 }
 
 /// A scenario error as `ScenarioError`, with its location as attributes.

@@ -6,7 +6,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::convert::{count, from_toml, to_toml};
-use crate::errors::{UnknownScenarioError, keyed_scenario_error, scenario_error};
+use crate::errors::{keyed_scenario_error, scenario_error, unknown_scenario};
 use crate::shipped::SHIPPED;
 
 /// How a scenario built from a dict is named in errors and logs.
@@ -230,7 +230,9 @@ pub fn scenarios() -> Vec<&'static str> {
 #[pyfunction]
 pub fn shipped_scenario_text(name: &str) -> PyResult<&'static str> {
     let file = file_name(name);
-    SHIPPED.iter().find(|(f, _)| *f == file).map(|(_, text)| *text).ok_or_else(|| {
-        UnknownScenarioError::new_err(format!("no shipped scenario `{name}`; there are: {}", scenarios().join(", ")))
-    })
+    SHIPPED
+        .iter()
+        .find(|(f, _)| *f == file)
+        .map(|(_, text)| *text)
+        .ok_or_else(|| unknown_scenario(format!("no shipped scenario `{name}`; there are: {}", scenarios().join(", "))))
 }

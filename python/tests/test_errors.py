@@ -56,6 +56,7 @@ def test_an_unknown_shipped_name_lists_the_shipped_ones():
     assert str(e.value).startswith("no shipped scenario `p0_colision_free`; there are: ")  # not quoted as KeyError would
     for name in formation.scenarios():
         assert name in str(e.value)
+    assert e.value.argument == "name" and e.value.line is None
 
 
 def test_argument_errors_carry_the_argument(sim):
@@ -120,3 +121,4 @@ def test_files_and_text_still_locate_errors_by_line(p0):
     with pytest.raises(formation.ScenarioError) as e:
         formation.Scenario.from_toml(text, name="mine.toml")
     assert e.value.line == text.splitlines().index("warp_speed = 9") + 1
+    assert e.value.argument is None
