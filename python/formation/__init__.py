@@ -10,7 +10,8 @@ Load a scenario, run it or step it, get numpy arrays back::
 
 Everything runs in Rust (``formation._formation``); this module only re-exports it and
 wraps the raw results in small classes. Errors are :class:`FormationError` subclasses
-with the messages of the ``formation`` command line.
+with the messages of the ``formation`` command line, each also the builtin exception that
+fits (``ValueError``, ``IndexError``, ``KeyError``, ``RuntimeError``).
 """
 
 from __future__ import annotations
@@ -24,6 +25,8 @@ import numpy as np
 from . import _formation
 from ._formation import (
     AntiWindup,
+    ArgumentError,
+    ArgumentIndexError,
     BarrierPotential,
     CommandError,
     Eso,
@@ -34,6 +37,7 @@ from ._formation import (
     ScenarioError,
     Simulation,
     SimulationError,
+    UnknownScenarioError,
     saturate_norm,
     scenarios,
     shipped_scenario_text,
@@ -54,6 +58,8 @@ __version__: str = _formation.__version__
 
 __all__ = [
     "AntiWindup",
+    "ArgumentError",
+    "ArgumentIndexError",
     "BarrierPotential",
     "CommandError",
     "Eso",
@@ -66,6 +72,7 @@ __all__ = [
     "ScenarioError",
     "Simulation",
     "SimulationError",
+    "UnknownScenarioError",
     "read_log",
     "run",
     "saturate_norm",
@@ -142,8 +149,11 @@ def run(
 
     ``seed`` and ``duration`` override the scenario's; trajectories are sampled every
     ``record_every`` control periods; ``log`` writes the MCAP recording there, as
-    ``formation run`` does. Raises :class:`ScenarioError` for refused overrides and
-    :class:`SimulationError` when the run diverges.
+    ``formation run`` does. Raises :class:`ScenarioError` for refused overrides,
+    :class:`ArgumentError` for a refused argument (a negative ``seed``, ``record_every < 1``,
+    a ``log`` another run of this process is writing) and :class:`SimulationError` when the
+    run diverges. Ctrl-C raises ``KeyboardInterrupt`` within a fraction of a second; the log
+    is closed first and reads back up to where the run stopped.
     """
     raw = _formation.run(scenario, seed=seed, duration=duration, record_every=record_every, log=log)
     return RunResult(**raw)
