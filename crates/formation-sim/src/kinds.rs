@@ -21,6 +21,7 @@ pub mod registry;
 pub mod safety_bound;
 pub mod slung_load_transport;
 pub mod target_fencing;
+pub mod world_extensions;
 
 pub use build::{agent_context, build_agent_controllers, build_controller, safety_settings};
 pub use controller_kind::{AgentContext, ControllerKind, FilterPoint};
@@ -29,3 +30,4 @@ pub use plants::{build_plant, plant_kind};
 pub use quadrotor_law::DELAY_CAPACITY;
 pub use registry::{KindRef, controller_kind, register_controller, registered_controllers, section};
 pub use safety_bound::resolve_safety;
+pub use world_extensions::extensions_of;

@@ -18,7 +18,7 @@ use crate::scenario::Scenario;
 use crate::spatial::{CellGrid, sense_within};
 use crate::summary::Summary;
 use crate::world::payload_watch::PayloadWatch;
-use crate::world::{AgentReadings, Disturbances, FencingScene, StepState, WorldExtension, extensions_of};
+use crate::world::{AgentReadings, Disturbances, FencingScene, StepState, WorldExtension};
 
 mod agent_ticks;
 mod swarm_phases;
@@ -124,7 +124,8 @@ impl Simulation {
             IntegratorKind::Dopri5 => Integrator::Dopri5(DormandPrince::new(x.len(), settings.rtol, settings.atol)),
         };
         let dt = settings.control_period;
-        let extensions = extensions_of(&scenario)?;
+        let extensions =
+            crate::kinds::extensions_of(&scenario, &*crate::kinds::controller_kind(&scenario.controller)?)?;
         let senses = extensions.iter().any(|e| e.senses());
         Ok(Self {
             steps: settings.steps(),

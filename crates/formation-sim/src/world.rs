@@ -19,7 +19,7 @@ pub use crate::gust::one_minus_cosine;
 pub use agent_selector::AgentSelector;
 pub use disturbance::{DisturbanceConfig, Disturbances, ForceDisturbance, WindConfig};
 pub use dryden::{DrydenConfig, DrydenFilter, DrydenParameters, DrydenStream, DrydenTurbulence, TurbulenceIntensity};
-pub use extension::{AgentReadings, StepState, WorldExtension, extensions_of};
+pub use extension::{AgentReadings, StepState, WorldExtension};
 pub use fencing_scene::FencingScene;
 pub use obstacles::{ObstacleConfig, Obstacles, ShapeConfig};
 pub use profile::VectorProfile;

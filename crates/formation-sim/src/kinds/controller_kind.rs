@@ -1,6 +1,8 @@
 //! A controller kind: everything the simulator needs of one `[controller.<name>]` section,
 //! so that adding a controller (ours or a user's) touches one file and one registry line.
 
+use formation_core::formation::load_trajectory::LoadTrajectoryParams;
+
 use crate::ConfigError;
 use crate::agent::AgentController;
 use crate::safety::FilteredController;
@@ -97,6 +99,17 @@ pub trait ControllerKind: Send + Sync {
     /// The radius of each drone's body that must start clear of every obstacle [m].
     fn body_radius(&self) -> f64 {
         0.0
+    }
+
+    /// The range within which the controller senses neighbours and obstacles, where the
+    /// controller sets it [m] (otherwise `[sensing]`'s).
+    fn sensing_range(&self) -> Option<f64> {
+        None
+    }
+
+    /// The load trajectory the controller carries a slung load along, if it carries one.
+    fn load_reference(&self) -> Option<LoadTrajectoryParams<f64>> {
+        None
     }
 
     /// The kind's checks against the other sections of `s` (what it needs of them), errors

@@ -23,6 +23,23 @@ pub trait PlantKind {
         CompareTable::Formation
     }
 
+    /// P3's fixed-wing input bounds `[T_min, T_max]`, `[n_min, n_max]`, `phi_max`, where the
+    /// plant has them (counted by the fencing metrics).
+    fn input_bounds(&self) -> Option<([f64; 2], [f64; 2], f64)> {
+        None
+    }
+
+    /// P3's fixed-wing envelope `[V_min, V_max]` [m/s], `[gamma_min, gamma_max]` [rad],
+    /// counted, not enforced.
+    fn speed_envelope(&self) -> Option<([f64; 2], [f64; 2])> {
+        None
+    }
+
+    /// The length of the cables of a slung load, where the plant carries one [m].
+    fn cable_length(&self) -> Option<f64> {
+        None
+    }
+
     /// The plant's checks against the other sections of `s` (the drones' start states in
     /// its envelope, the disturbances it can feel, the controllers that fly it), errors
     /// keyed from the document root.

@@ -117,6 +117,10 @@ impl PlantKind for SlungLoadPlantConfig {
         CompareTable::SlungLoad
     }
 
+    fn cable_length(&self) -> Option<f64> {
+        Some(self.cable_length)
+    }
+
     fn check(&self, s: &Scenario) -> Result<(), ConfigError> {
         plant_checks::slung_load(self, s)
     }
@@ -136,6 +140,14 @@ impl PlantKind for FixedWingLoadFactorConfig {
                 })
                 .collect(),
         ))
+    }
+
+    fn input_bounds(&self) -> Option<([f64; 2], [f64; 2], f64)> {
+        Some((self.thrust, self.load_factor, self.bank_deg.to_radians()))
+    }
+
+    fn speed_envelope(&self) -> Option<([f64; 2], [f64; 2])> {
+        Some((self.speed, [self.path_angle_deg[0].to_radians(), self.path_angle_deg[1].to_radians()]))
     }
 
     fn check(&self, s: &Scenario) -> Result<(), ConfigError> {

@@ -1,6 +1,8 @@
 //! P2's kind: improved prescribed performance, integral backstepping SMC and the extended
 //! disturbance observer for the slung-load team (`[controller.slung_load_transport]`).
 
+use formation_core::formation::load_trajectory::LoadTrajectoryParams;
+
 use super::controller_kind::{AgentContext, ControllerKind, FilterPoint};
 use crate::ConfigError;
 use crate::agent::AgentController;
@@ -15,6 +17,10 @@ impl ControllerKind for SlungLoadTransportConfig {
 
     fn build(&self, ctx: &AgentContext<'_>) -> Result<Box<dyn AgentController>, ConfigError> {
         Ok(Box::new(self.controller(ctx.agent(), ctx.index, ctx.plant)?))
+    }
+
+    fn load_reference(&self) -> Option<LoadTrajectoryParams<f64>> {
+        Some(self.load_trajectory)
     }
 
     fn build_filtered(

@@ -24,6 +24,10 @@ impl ControllerKind for TargetFencingConfig {
         self.body_radius
     }
 
+    fn sensing_range(&self) -> Option<f64> {
+        Some(self.sensing_range)
+    }
+
     fn check(&self, s: &Scenario) -> Result<(), ConfigError> {
         if s.target.is_none() {
             return Err(ConfigError::new("target", "`target_fencing` fences a target: add a `[target]` section"));

@@ -7,14 +7,12 @@ use std::any::Any;
 
 use formation_core::{Actuation, ObstacleReading, TargetReading, Vec3};
 
-use super::{Disturbances, FencingScene};
-use crate::ConfigError;
+use super::Disturbances;
 use crate::agent::TickRecord;
 use crate::plant::AnyPlant;
 use crate::record::{RecordError, Recorder};
 use crate::scenario::Scenario;
 use crate::summary::Summary;
-use crate::world::payload_watch::PayloadWatch;
 
 /// What one drone senses of the extensions at the start of a control period, handed to
 /// its controller in the observation.
@@ -82,17 +80,4 @@ pub trait WorldExtension: Send {
 
     /// The extension itself, for callers that know its type (see `Simulation::extension`).
     fn as_any(&self) -> &dyn Any;
-}
-
-/// The extensions a validated scenario asks for, in the order the simulation calls them:
-/// the target-fencing scene (a `[target]`), then the load watch (a plant with a load).
-pub fn extensions_of(scenario: &Scenario) -> Result<Vec<Box<dyn WorldExtension>>, ConfigError> {
-    let mut extensions: Vec<Box<dyn WorldExtension>> = Vec::new();
-    if let Some(scene) = FencingScene::new(scenario)? {
-        extensions.push(Box::new(scene));
-    }
-    if let Some(watch) = PayloadWatch::new(scenario) {
-        extensions.push(Box::new(watch));
-    }
-    Ok(extensions)
 }

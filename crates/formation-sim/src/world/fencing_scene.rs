@@ -6,11 +6,11 @@ use std::any::Any;
 use formation_core::{Actuation, ObstacleReading, TargetReading, Vec3};
 
 use super::extension::{AgentReadings, StepState, WorldExtension};
-use super::{Obstacles, TargetConfig};
+use super::{ObstacleConfig, Obstacles, TargetConfig};
 use crate::ConfigError;
 use crate::agent::TickRecord;
 use crate::metrics::{FencingBounds, FencingMetrics, FencingStep};
-use crate::scenario::{ControllerConfig, PlantConfig, Scenario};
+use crate::scenario::Scenario;
 use crate::summary::Summary;
 
 /// Target, obstacles, readings and metrics of a P3 run.
@@ -26,33 +26,24 @@ pub struct FencingScene {
 }
 
 impl FencingScene {
-    /// The scene of a validated scenario: `None` without a `[target]`.
-    pub fn new(s: &Scenario) -> Result<Option<Self>, ConfigError> {
-        let Some(target) = s.target.clone() else { return Ok(None) };
-        let obstacles = Obstacles::new(&s.obstacles).map_err(|e| e.within("obstacles"))?;
-        let (range, body) = match &s.controller {
-            ControllerConfig::TargetFencing(c) => (c.sensing_range, c.body_radius),
-            _ => (s.sensing.range(), 0.0),
-        };
-        let (inputs, envelope) = match &s.plant {
-            PlantConfig::FixedWingLoadFactor(p) => (
-                Some((p.thrust, p.load_factor, p.bank_deg.to_radians())),
-                Some((p.speed, [p.path_angle_deg[0].to_radians(), p.path_angle_deg[1].to_radians()])),
-            ),
-            _ => (None, None),
-        };
-        let n = s.agents.len();
-        let bounds =
-            FencingBounds { collision_distance: 2.0 * body, sensing_range: range, body_radius: body, inputs, envelope };
-        Ok(Some(Self {
+    /// The scene of `n` drones fencing `target` among `obstacles`, judged against `bounds`
+    /// (the drones sense obstacles within `bounds.sensing_range`).
+    pub fn new(
+        target: TargetConfig,
+        obstacles: &[ObstacleConfig],
+        n: usize,
+        bounds: FencingBounds,
+    ) -> Result<Self, ConfigError> {
+        let obstacles = Obstacles::new(obstacles).map_err(|e| e.within("obstacles"))?;
+        Ok(Self {
             target,
             obstacles,
-            range,
+            range: bounds.sensing_range,
             readings: Vec::new(),
             clearances: vec![f64::INFINITY; n],
             estimates: vec![None; n],
             metrics: FencingMetrics::new(n, bounds),
-        }))
+        })
     }
 
     /// What a drone at `p` measures of the target and senses of the obstacles at `t`.

@@ -14,7 +14,7 @@ pub use crate::metrics::payload_summary::{MAX_SLACK_EVENTS, PayloadSummary, Slac
 use crate::plant::slung_load_reading::SlungLoadReading;
 use crate::plant::{AnyPlant, Environment};
 use crate::record::{PayloadFrame, RecordError, Recorder};
-use crate::scenario::{ControllerConfig, Scenario};
+use crate::scenario::Scenario;
 use crate::summary::Summary;
 use crate::world::{StepState, WorldExtension};
 
@@ -52,18 +52,14 @@ fn outside(e: Vec3<f64>, upper: Vec3<f64>, lower: Vec3<f64>) -> bool {
 }
 
 impl PayloadWatch {
-    /// The watch of a scenario whose plant carries a load (none otherwise).
-    pub fn new(s: &Scenario) -> Option<Self> {
-        let crate::scenario::PlantConfig::QuadrotorSlungLoad(plant) = &s.plant else { return None };
-        let reference = match &s.controller {
-            ControllerConfig::SlungLoadTransport(c) => Some(c.load_trajectory),
-            _ => None,
-        };
-        let n = s.agents.len();
-        Some(Self {
+    /// The watch of a load hanging from cables of `cable_length` under drones whose formation
+    /// slots are `offsets` from the load's reference (`None`: the controller has none).
+    pub fn new(reference: Option<LoadTrajectoryParams<f64>>, offsets: Vec<Vec3<f64>>, cable_length: f64) -> Self {
+        let n = offsets.len();
+        Self {
             reference,
-            offsets: s.agents.iter().map(|a| a.offset()).collect(),
-            cable_length: plant.cable_length,
+            offsets,
+            cable_length,
             last: None,
             samples: 0,
             min_tension: f64::INFINITY,
@@ -80,7 +76,7 @@ impl PayloadWatch {
             attitude_outside: 0,
             position_sq: 0.0,
             attitude_sq: 0.0,
-        })
+        }
     }
 
     /// The load reference at `t`, where the controller has one.
@@ -258,15 +254,9 @@ mod tests {
     }
 
     #[test]
-    fn only_a_plant_with_a_load_is_watched() {
-        assert!(PayloadWatch::new(&p2()).is_some());
-        let p0 = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/p0_collision_free_formation.toml");
-        assert!(PayloadWatch::new(&Scenario::from_file(p0).expect("P0 loads")).is_none());
-    }
-
-    #[test]
     fn slack_stretches_open_and_close_with_the_sign_of_the_tension() {
-        let mut w = PayloadWatch::new(&p2()).expect("watched");
+        let s = p2();
+        let mut w = PayloadWatch::new(None, s.agents.iter().map(|a| a.offset()).collect(), 3.0);
         // drive the bookkeeping directly: cable 1 slack at steps 2..4, cable 3 from step 5 to the end
         let tensions = [[1.0, 1.0, 1.0, 1.0], [1.0, -0.1, 1.0, 1.0], [1.0, -0.3, 1.0, 1.0], [1.0, 0.2, 1.0, -0.05]];
         for (t, row) in [0.1, 0.2, 0.3, 0.4].into_iter().zip(&tensions) {
