@@ -9,6 +9,8 @@ use clap::{Parser, Subcommand};
 use formation_sim::{RunOptions, Scenario, Simulation, Summary};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
+mod campaign_command;
+
 /// Distributed drone-formation control: run a paper's scenario, check its claims.
 #[derive(Parser, Debug)]
 #[command(name = "formation", version, about)]
@@ -71,6 +73,36 @@ enum Command {
         /// the scenario file (TOML)
         file: PathBuf,
     },
+    /// Run a scenario over a grid of varied keys times seeds, on every core: one row per run
+    /// in `campaign.csv` (appended as runs finish), pass rates with 95 % Wilson intervals and
+    /// metric quantiles per grid point in `campaign.md` and `campaign.html`. FILE is a
+    /// scenario (with `--vary`) or a campaign file (a `[campaign]` table).
+    Campaign {
+        /// a scenario or a campaign file (TOML)
+        file: PathBuf,
+        /// `KEY=START:STOP:COUNT` or `KEY=a,b,c`; KEY as scenario errors print it
+        /// (`network.loss_probability`, `agents[2].mass`), `agents[*].KEY` for every drone
+        #[arg(long)]
+        vary: Vec<String>,
+        /// seeds per grid point, from the scenario's seed on [default: 1, or the campaign file's]
+        #[arg(long)]
+        seeds: Option<u64>,
+        /// worker threads [default: every core]
+        #[arg(long, default_value_t = 0)]
+        jobs: usize,
+        /// output folder [default: out/<scenario>-campaign]
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// also record every run to `runs/run-<k>.mcap`
+        #[arg(long)]
+        log: bool,
+        /// keep the rows of an earlier `campaign.csv` of the same campaign, run only the rest
+        #[arg(long)]
+        resume: bool,
+        /// simulated time in seconds of every run (overrides the scenario's)
+        #[arg(long)]
+        duration: Option<f64>,
+    },
     /// P4: run a scenario once per loop delay and report where its controller stops settling.
     Sweep {
         /// the scenario file (TOML); its controller must have a `position_delay`
@@ -130,6 +162,18 @@ fn run_cli(cli: Cli) -> Result<ExitCode> {
         }
         Command::Sweep { file, delay, tolerance, out } => sweep(&file, &delay, tolerance, out),
         Command::List { dir } => list(dir),
+        Command::Campaign { file, vary, seeds, jobs, out, log, resume, duration } => {
+            campaign_command::campaign(campaign_command::CampaignArgs {
+                file,
+                vary,
+                seeds,
+                jobs,
+                out,
+                log,
+                resume,
+                duration,
+            })
+        }
         Command::Compare { file, controllers, out, duration } => {
             let scenario = load(&file, None, duration)?;
             let out = out.unwrap_or_else(|| PathBuf::from("out").join(&scenario.name));

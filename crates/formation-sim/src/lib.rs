@@ -10,6 +10,7 @@
 extern crate self as formation_sim;
 
 pub mod agent;
+pub mod campaign;
 pub mod claims;
 pub mod compare;
 pub mod compare_slung_load;
