@@ -3,7 +3,20 @@
 use serde::Serialize;
 
 use crate::metrics::RunMetrics;
-pub use crate::scenario::claim_config::{ClaimConfig, ClaimMetric};
+pub use crate::scenario::claim_config::{ClaimConfig, ClaimMetric, Expected};
+use crate::summary::{RunState, RunStatus};
+
+/// What a claim's check says about the run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Verdict {
+    /// the measured value lies on the claimed side of the bound
+    Holds,
+    /// it does not
+    Fails,
+    /// the run cannot tell: it did not complete, the window is empty or nothing was measured
+    NotEvaluated,
+}
 
 /// A checked claim, as the summary reports it.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -20,13 +33,63 @@ pub struct ClaimResult {
     pub comparison: &'static str,
     /// the bound
     pub bound: f64,
-    /// whether the claim holds on this run
+    /// whether the claim holds on this run (`verdict` is `holds`)
     pub pass: bool,
+    /// holds, fails or not evaluated
+    pub verdict: Verdict,
+    /// why the verdict is `not_evaluated` (or a failure without a value), else null
+    pub reason: Option<String>,
+    /// what the scenario expects of the claim
+    pub expected: Expected,
+    /// why the claim is expected to fail (null when it is expected to hold)
+    pub expected_reason: Option<String>,
+    /// the verdict differs from `expected`: a claim expected to hold that does not, or a
+    /// claim expected to fail that holds
+    pub regression: bool,
+    /// start of the claim's window [s], to tell an empty window
+    #[serde(skip)]
+    pub after: Option<f64>,
+}
+
+impl ClaimResult {
+    /// Sets the verdict, its reason and `regression` for a run that stopped with `status`
+    /// (from the measured value alone, so judging again gives the same result).
+    pub fn judge(&mut self, status: &RunStatus) {
+        let (verdict, reason) = self.verdict_on(status);
+        self.verdict = verdict;
+        self.reason = reason;
+        self.pass = verdict == Verdict::Holds;
+        self.regression = match self.expected {
+            Expected::Holds => verdict != Verdict::Holds,
+            Expected::Fails => verdict == Verdict::Holds,
+        };
+    }
+
+    fn verdict_on(&self, status: &RunStatus) -> (Verdict, Option<String>) {
+        let not_evaluated = |why: String| (Verdict::NotEvaluated, Some(why));
+        if status.state != RunState::Completed {
+            return not_evaluated(format!("run {} at t = {:.3} s", status.state.name(), status.time));
+        }
+        if let Some(a) = self.after.filter(|a| *a >= status.time) {
+            return not_evaluated(format!("window after t = {a} s is empty"));
+        }
+        if !self.measured.is_finite() {
+            if self.metric.nan_means_never() {
+                return (Verdict::Fails, Some("never settled inside its band".to_string()));
+            }
+            return not_evaluated("the run gives no finite value for this metric".to_string());
+        }
+        let holds = match self.comparison {
+            "above" => self.measured > self.bound,
+            _ => self.measured < self.bound,
+        };
+        if holds { (Verdict::Holds, None) } else { (Verdict::Fails, None) }
+    }
 }
 
 impl ClaimConfig {
     /// The claim checked against a finished run (a window that starts after the run's end
-    /// measures nothing: the claim is reported as not holding, with a null value).
+    /// measures nothing: `ClaimResult::judge` reports it as not evaluated).
     pub fn check(&self, metrics: &RunMetrics) -> ClaimResult {
         self.check_measured(measure(self.metric, self.after.unwrap_or(0.0), self.band.unwrap_or(0.0), metrics))
     }
@@ -59,22 +122,31 @@ impl ClaimConfig {
         Some(self.check_measured(measured))
     }
 
-    /// The claim against a measured value.
+    /// The claim against a measured value, judged as on a completed run that reached the
+    /// end of its window (the summary judges it again with the run's status).
     pub fn check_measured(&self, measured: f64) -> ClaimResult {
-        let (comparison, bound, pass) = match (self.above, self.below) {
-            (Some(b), _) => ("above", b, measured > b),
-            (None, Some(b)) => ("below", b, measured < b),
-            (None, None) => ("below", f64::NAN, false),
+        let (comparison, bound) = match (self.above, self.below) {
+            (Some(b), _) => ("above", b),
+            (None, Some(b)) => ("below", b),
+            (None, None) => ("below", f64::NAN),
         };
-        ClaimResult {
+        let mut result = ClaimResult {
             id: self.id.clone(),
             statement: self.statement.clone(),
             metric: self.metric,
             measured,
             comparison,
             bound,
-            pass,
-        }
+            pass: false,
+            verdict: Verdict::NotEvaluated,
+            reason: None,
+            expected: self.expected.unwrap_or_default(),
+            expected_reason: self.expected_reason.clone(),
+            regression: false,
+            after: self.after,
+        };
+        result.judge(&RunStatus::completed(f64::INFINITY));
+        result
     }
 }
 

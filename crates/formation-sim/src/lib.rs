@@ -37,4 +37,4 @@ pub use config_error::ConfigError;
 pub use error::SimError;
 pub use scenario::{Scenario, ScenarioError};
 pub use simulation::{AgentObservation, RunOptions, Simulation};
-pub use summary::Summary;
+pub use summary::{RunState, RunStatus, Summary};

@@ -16,7 +16,7 @@ use crate::plant::{AnyPlant, Plant};
 use crate::record::{AgentFrame, Frame, MetricsFrame, RecordMeta, Recorder};
 use crate::scenario::Scenario;
 use crate::spatial::{CellGrid, sense_within};
-use crate::summary::Summary;
+use crate::summary::{RunStatus, Summary};
 use crate::world::payload_watch::PayloadWatch;
 use crate::world::{AgentReadings, Disturbances, FencingScene, StepState, WorldExtension, extensions_of};
 
@@ -83,6 +83,18 @@ pub struct Simulation {
     nearest_step: Option<u64>,
     /// the step whose `truths` and `samples` the parallel control step made (after each tick)
     sampled_step: Option<u64>,
+    /// why the run stopped before its end (divergence, a failed log, the caller)
+    stopped: Option<RunStatus>,
+}
+
+/// The status of a run that stopped at `time` on `error`: a divergence (the plant's envelope
+/// or the integrator), else interrupted by the failure.
+fn status_of_error(error: &SimError, time: f64) -> RunStatus {
+    match error {
+        SimError::Diverged { time, agent, reason } => RunStatus::diverged(*time, format!("agent {agent}: {reason}")),
+        SimError::Integration { time, reason } => RunStatus::diverged(*time, format!("integration failed: {reason}")),
+        other => RunStatus::interrupted(time, other.to_string()),
+    }
 }
 
 /// What drone `i` observes at the current time, owned (see [`Simulation::observation`]).
@@ -172,6 +184,7 @@ impl Simulation {
             nearest: vec![swarm_phases::NO_NEAREST; n],
             nearest_step: None,
             sampled_step: None,
+            stopped: None,
         })
     }
 
@@ -309,7 +322,32 @@ impl Simulation {
                 self.tick_all(t);
             }
         }
-        self.finish_step(t)
+        let result = self.finish_step(t);
+        if let Err(e) = &result {
+            self.stopped = Some(status_of_error(e, self.time()));
+        }
+        result
+    }
+
+    /// Marks the run as stopped by its caller for `reason`: its summary has status
+    /// `interrupted` and passes no claim. A run that already diverged keeps that status.
+    pub fn interrupt(&mut self, reason: impl Into<String>) {
+        if self.stopped.is_none() {
+            self.stopped = Some(RunStatus::interrupted(self.time(), reason));
+        }
+    }
+
+    /// How the run stands: completed at its end, diverged, or interrupted (also when it is
+    /// summarised before its end without a reason given).
+    pub fn status(&self) -> RunStatus {
+        match &self.stopped {
+            Some(s) => s.clone(),
+            None if self.is_finished() => RunStatus::completed(self.time()),
+            None => RunStatus::interrupted(
+                self.time(),
+                format!("stopped before the end, t = {:.3} s", self.steps as f64 * self.dt),
+            ),
+        }
     }
 
     /// Outside `commands` in place of the controllers' outputs, through their input limits.
@@ -402,7 +440,8 @@ impl Simulation {
             self.time(),
         );
         summary.safety = crate::safety::SafetySummary::of(self.controllers.iter().filter_map(|c| c.safety()));
-        Ok(self.extensions.iter().fold(summary, |s, e| e.summarise(&self.scenario, s)))
+        let status = self.status();
+        Ok(self.extensions.iter().fold(summary, |s, e| e.summarise(&self.scenario, s)).with_status(status))
     }
 
     /// What each drone's safety filter did so far (empty without `[safety]`).

@@ -3,11 +3,70 @@
 
 use serde::Serialize;
 
-use crate::claims::ClaimResult;
+use crate::claims::{ClaimResult, Verdict};
 use crate::integrate::IntegrationStats;
 use crate::metrics::{RunMetrics, RunMetricsSummary};
 use crate::network::NetworkStats;
 use crate::scenario::Scenario;
+
+/// How a run ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RunState {
+    /// it reached the scenario's duration
+    Completed,
+    /// a drone's state left the model's envelope, or the integrator gave up
+    Diverged,
+    /// a caller stopped it before the end
+    Interrupted,
+}
+
+impl RunState {
+    /// The state in words (`completed`, `diverged`, `interrupted`).
+    pub fn name(self) -> &'static str {
+        match self {
+            RunState::Completed => "completed",
+            RunState::Diverged => "diverged",
+            RunState::Interrupted => "interrupted",
+        }
+    }
+}
+
+/// The run's status in the summary: how it ended, when, and why.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct RunStatus {
+    /// completed, diverged or interrupted
+    pub state: RunState,
+    /// simulated time when the run stopped [s]
+    pub time: f64,
+    /// why it stopped early (null when it completed)
+    pub reason: Option<String>,
+}
+
+impl RunStatus {
+    /// A run that reached its end at `time`.
+    pub fn completed(time: f64) -> Self {
+        Self { state: RunState::Completed, time, reason: None }
+    }
+
+    /// A run that diverged at `time`.
+    pub fn diverged(time: f64, reason: impl Into<String>) -> Self {
+        Self { state: RunState::Diverged, time, reason: Some(reason.into()) }
+    }
+
+    /// A run stopped by its caller at `time`.
+    pub fn interrupted(time: f64, reason: impl Into<String>) -> Self {
+        Self { state: RunState::Interrupted, time, reason: Some(reason.into()) }
+    }
+
+    /// One line: `completed at t = 200.000 s`, `diverged at t = 107.490 s: <reason>`.
+    pub fn line(&self) -> String {
+        match &self.reason {
+            Some(r) => format!("{} at t = {:.3} s: {r}", self.state.name(), self.time),
+            None => format!("{} at t = {:.3} s", self.state.name(), self.time),
+        }
+    }
+}
 
 /// What a run did and how it measured up.
 #[derive(Clone, Debug, Serialize)]
@@ -22,6 +81,8 @@ pub struct Summary {
     pub seed: u64,
     /// simulated time [s]
     pub simulated_time: f64,
+    /// how the run ended
+    pub status: RunStatus,
     /// control period [s]
     pub control_period: f64,
     /// number of drones
@@ -38,6 +99,8 @@ pub struct Summary {
     pub claims_passed: usize,
     /// claims that do not
     pub claims_failed: usize,
+    /// claims the run cannot tell (it did not complete, an empty window, no value)
+    pub claims_not_evaluated: usize,
     /// communication counters
     pub network: NetworkStats,
     /// integrator counters
@@ -54,7 +117,8 @@ pub struct Summary {
 }
 
 impl Summary {
-    /// The summary of a run of `scenario` that reached `simulated_time`.
+    /// The summary of a run of `scenario` that completed at `simulated_time` (see
+    /// [`Summary::with_status`] for one that did not).
     pub fn new(
         scenario: &Scenario,
         source: &str,
@@ -64,27 +128,60 @@ impl Summary {
         simulated_time: f64,
     ) -> Self {
         let claims: Vec<ClaimResult> = scenario.claims.iter().map(|c| c.check(metrics)).collect();
-        let claims_passed = claims.iter().filter(|c| c.pass).count();
-        Self {
+        let mut summary = Self {
             scenario: scenario.name.clone(),
             source: source.to_string(),
             paper: scenario.paper.clone(),
             seed: scenario.simulation.seed,
             simulated_time,
+            status: RunStatus::completed(simulated_time),
             control_period: scenario.simulation.control_period,
             agents: scenario.agents.len(),
             controller: scenario.controller.name().to_string(),
             plant: scenario.plant.name().to_string(),
             metrics: metrics.summary(),
-            claims_failed: claims.len() - claims_passed,
-            claims_passed,
+            claims_passed: 0,
+            claims_failed: 0,
+            claims_not_evaluated: 0,
             claims,
             network,
             integration,
             fencing: None,
             safety: None,
             payload: None,
+        };
+        summary.judge();
+        summary
+    }
+
+    /// The summary with the run's status, every claim judged again under it (a run that did
+    /// not complete passes no claim).
+    pub fn with_status(mut self, status: RunStatus) -> Self {
+        self.status = status;
+        self.judge();
+        self
+    }
+
+    /// The summary of a run its caller stopped early, for `reason`.
+    pub fn interrupted(self, reason: impl Into<String>) -> Self {
+        let time = self.simulated_time;
+        self.with_status(RunStatus::interrupted(time, reason))
+    }
+
+    /// True when no claim's verdict differs from what its scenario expects (`regression`).
+    pub fn all_claims_hold(&self) -> bool {
+        !self.claims.iter().any(|c| c.regression)
+    }
+
+    /// Judges every claim under the run's status, and counts the verdicts.
+    fn judge(&mut self) {
+        for c in &mut self.claims {
+            c.judge(&self.status);
         }
+        let count = |v: Verdict| self.claims.iter().filter(|c| c.verdict == v).count();
+        self.claims_passed = count(Verdict::Holds);
+        self.claims_failed = count(Verdict::Fails);
+        self.claims_not_evaluated = count(Verdict::NotEvaluated);
     }
 
     /// Adds P3's figures and checks the scenario's P3 claims against them.
@@ -109,8 +206,7 @@ impl Summary {
                 *result = r;
             }
         }
-        self.claims_passed = self.claims.iter().filter(|c| c.pass).count();
-        self.claims_failed = self.claims.len() - self.claims_passed;
+        self.judge();
     }
 
     /// Pretty JSON.

@@ -83,6 +83,17 @@ impl ClaimMetric {
         )
     }
 
+    /// Settling times: NaN means the value never stayed inside its band, a failure rather
+    /// than a missing measurement.
+    pub fn nan_means_never(self) -> bool {
+        matches!(
+            self,
+            ClaimMetric::FormationErrorConvergenceTime
+                | ClaimMetric::SlidingBandTime
+                | ClaimMetric::ObserverSettlingTime
+        )
+    }
+
     fn needs_band(self) -> bool {
         matches!(self, ClaimMetric::FormationErrorConvergenceTime | ClaimMetric::SlidingBandTime)
     }
@@ -98,6 +109,18 @@ impl ClaimMetric {
                 | ClaimMetric::LimitTimeFractionMax
         )
     }
+}
+
+/// What a claim is expected to do on its scenario: the docs say which claims of a paper do
+/// not reproduce, and the scenario marks them so that a change of verdict stands out.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Expected {
+    /// the claim holds on this scenario (the default)
+    #[default]
+    Holds,
+    /// the claim is known not to hold on this scenario; `expected_reason` says why
+    Fails,
 }
 
 /// One claim: `metric` must lie above or below a bound.
@@ -122,6 +145,12 @@ pub struct ClaimConfig {
     /// the measured value must be strictly below this
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub below: Option<f64>,
+    /// whether the claim is expected to hold here (default) or to fail
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub expected: Option<Expected>,
+    /// why the claim is expected to fail (required with `expected = "fails"`)
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub expected_reason: Option<String>,
 }
 
 impl ClaimConfig {
@@ -147,6 +176,7 @@ impl ClaimConfig {
         if self.id.trim().is_empty() {
             return Err(ConfigError::new("id", "must not be empty"));
         }
+        self.validate_expected()?;
         match (self.above, self.below) {
             (Some(_), Some(_)) | (None, None) => {
                 return Err(ConfigError::new("metric", "give exactly one of `above` or `below`"));
@@ -162,6 +192,22 @@ impl ClaimConfig {
                 Err(ConfigError::new("after", "must be finite and not negative"))
             }
             (false, Some(_)) => Err(ConfigError::new("after", "this metric takes no window")),
+            _ => Ok(()),
+        }
+    }
+
+    /// `expected = "fails"` needs its reason, and a reason needs `expected = "fails"`.
+    fn validate_expected(&self) -> Result<(), ConfigError> {
+        let reason = self.expected_reason.as_deref().map(str::trim);
+        match (self.expected.unwrap_or_default(), reason) {
+            (Expected::Fails, None) => Err(ConfigError::new(
+                "expected",
+                "`expected = \"fails\"` needs `expected_reason`, the reason the claim does not hold here",
+            )),
+            (_, Some("")) => Err(ConfigError::new("expected_reason", "must not be empty")),
+            (Expected::Holds, Some(_)) => {
+                Err(ConfigError::new("expected_reason", "only a claim with `expected = \"fails\"` takes a reason"))
+            }
             _ => Ok(()),
         }
     }
