@@ -6,12 +6,23 @@ use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result, bail};
 use clap::{Parser, Subcommand};
+use formation_sim::claims::{ClaimResult, Expected, Verdict};
 use formation_sim::{RunOptions, Scenario, Simulation, Summary};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
+/// The exit codes, as `formation --help` states them.
+const EXIT_CODES: &str = "Exit status:
+  0  ok
+  1  bad input (the scenario is refused) or a failed run (it diverged, a file could not be written)
+  2  usage error (unknown command or option, a value that does not parse)
+  3  `run --strict`: a claim regressed (its verdict differs from the scenario's `expected`)";
+
+/// `run --strict` with a claim whose verdict differs from its scenario's expectation.
+const EXIT_REGRESSION: u8 = 3;
+
 /// Distributed drone-formation control: run a paper's scenario, check its claims.
 #[derive(Parser, Debug)]
-#[command(name = "formation", version, about)]
+#[command(name = "formation", version, about, after_help = EXIT_CODES)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -20,6 +31,7 @@ struct Cli {
 #[derive(Subcommand, Debug)]
 enum Command {
     /// Run a scenario: writes `run.mcap` and `summary.json` into the output folder.
+    #[command(after_help = EXIT_CODES)]
     Run {
         /// the scenario file (TOML)
         file: PathBuf,
@@ -32,7 +44,8 @@ enum Command {
         /// simulated time in seconds (overrides the scenario's)
         #[arg(long)]
         duration: Option<f64>,
-        /// exit with an error when a claim fails
+        /// exit with status 3 when a claim regresses: a claim expected to hold that does not,
+        /// or one expected to fail (`expected = "fails"`) that holds
         #[arg(long)]
         strict: bool,
         /// do not write the MCAP log
@@ -293,6 +306,7 @@ fn run(
     if let Err(e) = result {
         let partial = sim.finish()?;
         write_summary(&out, &partial)?;
+        print_report(&partial, &out, log.as_deref(), wall);
         bail!("{e} (partial summary in {})", out.join("summary.json").display());
     }
     let summary = sim.finish()?;
@@ -303,9 +317,10 @@ fn run(
         formation_sim::report::write_report(log, &page)?;
         println!("  report:  {}", page.display());
     }
-    if strict && summary.claims_failed > 0 {
-        eprintln!("error: {} of {} claims failed (--strict)", summary.claims_failed, summary.claims.len());
-        return Ok(ExitCode::from(2));
+    let regressions = summary.claims.iter().filter(|c| c.regression).count();
+    if strict && regressions > 0 {
+        eprintln!("error: {regressions} of {} claims regressed (--strict)", summary.claims.len());
+        return Ok(ExitCode::from(EXIT_REGRESSION));
     }
     Ok(ExitCode::SUCCESS)
 }
@@ -317,6 +332,7 @@ fn write_summary(out: &Path, summary: &Summary) -> Result<()> {
 }
 
 fn print_report(s: &Summary, out: &Path, log: Option<&Path>, wall: Duration) {
+    println!("status: {}", s.status.line());
     println!(
         "{} ({} agents, {}, {}): {:.1} s simulated in {:.2} s",
         s.scenario,
@@ -342,21 +358,37 @@ fn print_report(s: &Summary, out: &Path, log: Option<&Path>, wall: Duration) {
     if !s.claims.is_empty() {
         println!("  claims:");
         for c in &s.claims {
-            println!(
-                "    [{}] {}: {} = {:.6} ({} {})",
-                if c.pass { "pass" } else { "FAIL" },
-                c.id,
-                serde_json::to_value(c.metric).ok().and_then(|v| v.as_str().map(str::to_string)).unwrap_or_default(),
-                c.measured,
-                c.comparison,
-                c.bound
-            );
+            println!("    {}", claim_line(c));
         }
     }
     println!("  summary: {}", out.join("summary.json").display());
     if let Some(log) = log {
         println!("  log:     {}", log.display());
     }
+}
+
+/// One claim: its verdict, the measured value against the bound, why it was not evaluated,
+/// and what its scenario expects when that is a failure or the verdict is a regression.
+fn claim_line(c: &ClaimResult) -> String {
+    let verdict = match c.verdict {
+        Verdict::Holds => "holds",
+        Verdict::Fails => "FAILS",
+        Verdict::NotEvaluated => "not evaluated",
+    };
+    let metric = serde_json::to_value(c.metric).ok().and_then(|v| v.as_str().map(str::to_string)).unwrap_or_default();
+    let measured = if c.measured.is_finite() { format!("{:.6}", c.measured) } else { "null".to_string() };
+    let mut line = format!("[{verdict}] {}: {metric} = {measured} ({} {})", c.id, c.comparison, c.bound);
+    if let Some(r) = &c.reason {
+        line += &format!(": {r}");
+    }
+    if let Some(r) = &c.expected_reason {
+        line += &format!("; expected failure: {r}");
+    }
+    if c.regression {
+        line +=
+            if c.expected == Expected::Fails { "; REGRESSION: expected to fail, now holds" } else { "; REGRESSION" };
+    }
+    line
 }
 
 fn list(dir: Option<PathBuf>) -> Result<ExitCode> {
