@@ -117,6 +117,7 @@ fn the_command_line_reports_bad_input_and_strict_failures_by_exit_status() {
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).expect("summary")).expect("json");
     assert_eq!(summary["agents"], 10);
-    // in 5 s mu cannot fall 100-fold: P0-C2 fails, and --strict turns that into exit status 2
-    assert_eq!(run(true).status.code(), Some(2));
+    // in 5 s mu cannot fall 100-fold: P0-C2 fails where the scenario expects it to hold, and
+    // --strict turns that regression into exit status 3 (2 is clap's usage error)
+    assert_eq!(run(true).status.code(), Some(3));
 }

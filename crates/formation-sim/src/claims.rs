@@ -200,3 +200,70 @@ pub fn measure(metric: ClaimMetric, after: f64, band: f64, m: &RunMetrics) -> f6
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn claim(metric: ClaimMetric, below: f64) -> ClaimConfig {
+        ClaimConfig {
+            id: "C".into(),
+            statement: "s".into(),
+            metric,
+            after: None,
+            band: None,
+            above: None,
+            below: Some(below),
+            expected: None,
+            expected_reason: None,
+        }
+    }
+
+    #[test]
+    fn a_value_on_the_claimed_side_holds_and_one_beyond_fails() {
+        let c = claim(ClaimMetric::SyncErrorFinal, 1.0);
+        let r = c.check_measured(0.5);
+        assert_eq!((r.verdict, r.pass, r.regression), (Verdict::Holds, true, false));
+        let r = c.check_measured(2.0);
+        assert_eq!((r.verdict, r.pass, r.regression), (Verdict::Fails, false, true));
+    }
+
+    #[test]
+    fn a_missing_value_is_not_evaluated_but_a_band_never_entered_fails() {
+        let r = claim(ClaimMetric::SyncErrorFinal, 1.0).check_measured(f64::NAN);
+        assert_eq!((r.verdict, r.pass), (Verdict::NotEvaluated, false));
+        assert!(r.reason.is_some());
+        let r = claim(ClaimMetric::SlidingBandTime, 10.0).check_measured(f64::NAN);
+        assert_eq!((r.verdict, r.pass), (Verdict::Fails, false));
+        assert_eq!(r.reason.as_deref(), Some("never settled inside its band"));
+    }
+
+    #[test]
+    fn an_empty_window_or_an_incomplete_run_is_not_evaluated() {
+        let mut c = claim(ClaimMetric::SyncErrorMaxAfter, 1.0);
+        c.after = Some(100.0);
+        let mut r = c.check_measured(0.5);
+        r.judge(&RunStatus::completed(60.0));
+        assert_eq!(r.verdict, Verdict::NotEvaluated);
+        assert_eq!(r.reason.as_deref(), Some("window after t = 100 s is empty"));
+        r.judge(&RunStatus::completed(200.0));
+        assert_eq!(r.verdict, Verdict::Holds);
+        r.judge(&RunStatus::diverged(107.49, "agent 8: stall"));
+        assert_eq!((r.verdict, r.pass), (Verdict::NotEvaluated, false));
+        assert_eq!(r.reason.as_deref(), Some("run diverged at t = 107.490 s"));
+        r.judge(&RunStatus::interrupted(5.0, "stopped"));
+        assert_eq!(r.reason.as_deref(), Some("run interrupted at t = 5.000 s"));
+    }
+
+    #[test]
+    fn an_expected_failure_is_a_regression_only_when_it_holds() {
+        let mut c = claim(ClaimMetric::SyncErrorFinal, 1.0);
+        c.expected = Some(Expected::Fails);
+        c.expected_reason = Some("the docs say so".into());
+        let r = c.check_measured(2.0);
+        assert_eq!((r.verdict, r.regression), (Verdict::Fails, false));
+        assert!(!c.check_measured(f64::NAN).regression, "not evaluated is no regression of an expected failure");
+        let r = c.check_measured(0.5);
+        assert_eq!((r.verdict, r.regression), (Verdict::Holds, true));
+    }
+}
