@@ -107,7 +107,8 @@ class RunResult:
     summary: Dict[str, Any]
     #: the run's metrics (``summary["metrics"]``)
     metrics: Dict[str, Any] = field(init=False)
-    #: the scenario's claims with ``measured``, ``bound``, ``comparison`` and ``pass``
+    #: the scenario's claims with ``measured``, ``bound``, ``comparison``, ``pass``, ``verdict``
+    #: (``holds``, ``fails``, ``not_evaluated``), ``reason``, ``expected`` and ``regression``
     claims: List[Dict[str, Any]] = field(init=False)
 
     def __post_init__(self) -> None:
@@ -116,8 +117,9 @@ class RunResult:
 
     @property
     def all_claims_hold(self) -> bool:
-        """True when every claim of the scenario holds on this run."""
-        return all(c["pass"] for c in self.claims)
+        """True when no claim regressed: every claim has the verdict its scenario expects
+        (``expected``: holds by default; ``fails`` where the docs show it does not reproduce)."""
+        return not any(c["regression"] for c in self.claims)
 
     def plot(self, *, title: Optional[str] = None, safety_distance: Optional[float] = None) -> Dict[str, Any]:
         """The report's figures with matplotlib (optional: ``pip install formation[plot]``).

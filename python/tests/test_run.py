@@ -37,7 +37,14 @@ def test_metrics_and_claims_are_measured(p0_run):
     c1 = r.claims[0]
     assert c1["measured"] == pytest.approx(r.series["min_distance"].min())
     assert c1["pass"] == (c1["measured"] > 10.0)
-    assert r.summary["claims_passed"] + r.summary["claims_failed"] == 4
+    assert c1["verdict"] == ("holds" if c1["pass"] else "fails")
+    # P0-C4's window starts at 100 s: a 3 s run cannot evaluate it
+    c4 = r.claims[3]
+    assert (c4["verdict"], c4["reason"]) == ("not_evaluated", "window after t = 100 s is empty")
+    s = r.summary
+    assert s["claims_passed"] + s["claims_failed"] + s["claims_not_evaluated"] == 4
+    assert s["status"] == {"state": "completed", "time": pytest.approx(3.0), "reason": None}
+    assert r.all_claims_hold == (not any(c["regression"] for c in r.claims))
 
 
 def test_a_seed_gives_the_same_run(p0_short):

@@ -86,8 +86,19 @@ def test_summary_ends_the_simulation(p0_short):
     assert sim.finished
     summary = sim.summary()
     assert summary["simulated_time"] == pytest.approx(0.5)
+    assert summary["status"]["state"] == "completed"
     with pytest.raises(RuntimeError):
         sim.step()
+
+
+def test_a_summary_before_the_end_is_interrupted_and_passes_no_claim(p0_short):
+    sim = formation.Simulation(p0_short, duration=0.5)
+    sim.step(10)
+    summary = sim.summary()
+    assert summary["status"]["state"] == "interrupted"
+    assert summary["status"]["time"] == pytest.approx(0.1)
+    assert summary["claims_passed"] == 0
+    assert all(c["verdict"] == "not_evaluated" and not c["pass"] for c in summary["claims"])
 
 
 def test_quadrotor_commands_are_thrust_and_three_torques():
