@@ -3,8 +3,8 @@
 use serde::Serialize;
 
 use crate::metrics::RunMetrics;
+use crate::run_status::{RunState, RunStatus};
 pub use crate::scenario::claim_config::{ClaimConfig, ClaimMetric, Expected};
-use crate::summary::{RunState, RunStatus};
 
 /// What a claim's check says about the run.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]

@@ -24,6 +24,7 @@ pub mod plant;
 pub mod record;
 pub mod report;
 pub mod rng;
+pub mod run_status;
 pub mod run_traces;
 pub mod safety;
 pub mod scenario;
@@ -35,6 +36,7 @@ pub mod world;
 
 pub use config_error::ConfigError;
 pub use error::SimError;
+pub use run_status::{RunState, RunStatus};
 pub use scenario::{Scenario, ScenarioError};
 pub use simulation::{AgentObservation, RunOptions, Simulation};
-pub use summary::{RunState, RunStatus, Summary};
+pub use summary::Summary;

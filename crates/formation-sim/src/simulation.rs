@@ -14,9 +14,10 @@ use crate::metrics::{ClosestPair, FormationSample, RunMetrics};
 use crate::network::Network;
 use crate::plant::{AnyPlant, Plant};
 use crate::record::{AgentFrame, Frame, MetricsFrame, RecordMeta, Recorder};
+use crate::run_status::RunStatus;
 use crate::scenario::Scenario;
 use crate::spatial::{CellGrid, sense_within};
-use crate::summary::{RunStatus, Summary};
+use crate::summary::Summary;
 use crate::world::payload_watch::PayloadWatch;
 use crate::world::{AgentReadings, Disturbances, FencingScene, StepState, WorldExtension, extensions_of};
 
