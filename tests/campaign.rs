@@ -103,3 +103,18 @@ fn the_cli_runs_a_campaign_file() {
     assert_eq!(csv.lines().count(), 1 + 4);
     assert!(std::fs::read_to_string(dir.join("out/campaign.html")).expect("html").contains("<svg"));
 }
+
+#[test]
+fn a_neighbourhood_moves_each_run_by_its_own_seed() {
+    use formation_sim::campaign::Perturbation;
+    let p = Perturbation::parse("position=20,heading_deg=10,speed=2").expect("perturbation");
+    let c = p0(&[], 3, 1.0).with_perturbation(p);
+    let plain = p0(&[], 3, 1.0);
+    let runs = c.runs();
+    let start = |c: &Campaign, k: usize| c.scenario(&runs[k]).expect("valid").agents[0].clone();
+    assert_ne!(start(&c, 0), start(&plain, 0), "the start moved");
+    assert_ne!(start(&c, 0), start(&c, 1), "each seed moves it its own way");
+    assert_eq!(start(&c, 2), start(&c, 2), "and the same way every time");
+    let moved = start(&c, 0).initial_position() - start(&plain, 0).initial_position();
+    assert!(moved.x.abs() <= 20.0 && moved.y.abs() <= 20.0 && moved.z == 0.0, "{moved:?}");
+}

@@ -4,7 +4,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use anyhow::{Result, anyhow};
-use formation_sim::campaign::{Axis, Campaign, CampaignOptions, RunEnd, is_campaign_file, run_campaign};
+use formation_sim::campaign::{Axis, Campaign, CampaignOptions, Perturbation, RunEnd, is_campaign_file, run_campaign};
 use indicatif::{ProgressBar, ProgressStyle};
 
 /// What the `campaign` subcommand was given.
@@ -25,10 +25,21 @@ pub struct CampaignArgs {
     pub resume: bool,
     /// `simulation.duration` override
     pub duration: Option<f64>,
+    /// `position=..,heading_deg=..,speed=..,altitude=..`: each run's start moved by draws from its seed
+    pub perturb: Option<String>,
+}
+
+/// The campaign of the arguments, its starts moved by `--perturb` when given.
+fn plan(a: &CampaignArgs) -> Result<Campaign> {
+    let c = plan_grid(a)?;
+    match &a.perturb {
+        Some(p) => Ok(c.with_perturbation(Perturbation::parse(p).map_err(|e| anyhow!(e))?)),
+        None => Ok(c),
+    }
 }
 
 /// The campaign of a campaign file, or of a scenario file with the command-line axes.
-fn plan(a: &CampaignArgs) -> Result<Campaign> {
+fn plan_grid(a: &CampaignArgs) -> Result<Campaign> {
     let text = std::fs::read_to_string(&a.file).map_err(|e| anyhow!("{}: {e}", a.file.display()))?;
     if is_campaign_file(&text) {
         if !a.vary.is_empty() {
@@ -36,7 +47,9 @@ fn plan(a: &CampaignArgs) -> Result<Campaign> {
         }
         let mut c = Campaign::from_file(&a.file).map_err(|e| anyhow!(e))?;
         if let Some(k) = a.seeds {
+            let perturb = c.perturb;
             c = Campaign::new(&c.file, c.text, c.axes, k, a.duration.or(c.duration)).map_err(|e| anyhow!(e))?;
+            c = c.with_perturbation(perturb);
         } else if a.duration.is_some() {
             c.duration = a.duration;
         }

@@ -115,6 +115,10 @@ enum Command {
         /// simulated time in seconds of every run (overrides the scenario's)
         #[arg(long)]
         duration: Option<f64>,
+        /// move each run's drone starts by uniform draws from its seed:
+        /// `position=M,altitude=M,heading_deg=DEG,speed=M/S` (half-widths)
+        #[arg(long)]
+        perturb: Option<String>,
     },
     /// P4: run a scenario once per loop delay and report where its controller stops settling.
     Sweep {
@@ -175,17 +179,9 @@ fn run_cli(cli: Cli) -> Result<ExitCode> {
         }
         Command::Sweep { file, delay, tolerance, out } => sweep(&file, &delay, tolerance, out),
         Command::List { dir } => list(dir),
-        Command::Campaign { file, vary, seeds, jobs, out, log, resume, duration } => {
-            campaign_command::campaign(campaign_command::CampaignArgs {
-                file,
-                vary,
-                seeds,
-                jobs,
-                out,
-                log,
-                resume,
-                duration,
-            })
+        Command::Campaign { file, vary, seeds, jobs, out, log, resume, duration, perturb } => {
+            let args = campaign_command::CampaignArgs { file, vary, seeds, jobs, out, log, resume, duration, perturb };
+            campaign_command::campaign(args)
         }
         Command::Compare { file, controllers, out, duration } => {
             let scenario = load(&file, None, duration)?;

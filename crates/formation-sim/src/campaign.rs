@@ -10,6 +10,7 @@
 pub mod axis;
 pub mod csv_rows;
 pub mod key_path;
+pub mod perturbation;
 pub mod plan;
 pub mod run_row;
 pub mod stats;
@@ -20,6 +21,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
 pub use axis::Axis;
+pub use perturbation::Perturbation;
 pub use plan::{Campaign, RunPoint, is_campaign_file};
 use rayon::prelude::*;
 pub use run_row::{RunEnd, RunRow};

@@ -10,6 +10,7 @@
 //!   { key = "network.loss_probability", values = "0:0.5:6" },
 //!   { key = "agents[*].mass", values = [200.0, 215.0] },
 //! ]
+//! perturb = { position = 20.0, heading_deg = 10.0, speed = 2.0 }  # optional neighbourhood
 //! ```
 
 use std::path::{Path, PathBuf};
@@ -19,6 +20,7 @@ use toml::Value;
 
 use super::axis::{Axis, show};
 use super::key_path;
+use super::perturbation::Perturbation;
 use crate::scenario::Scenario;
 
 /// The most runs one campaign may hold.
@@ -50,6 +52,8 @@ pub struct Campaign {
     pub seeds: Vec<u64>,
     /// `simulation.duration` override [s]
     pub duration: Option<f64>,
+    /// how far each run moves the drones' starts (by draws from its seed)
+    pub perturb: Perturbation,
 }
 
 /// The `[campaign]` table of a campaign file.
@@ -69,6 +73,8 @@ struct CampaignSection {
     duration: Option<f64>,
     #[serde(default)]
     vary: Vec<VarySection>,
+    #[serde(default)]
+    perturb: Perturbation,
 }
 
 #[derive(Debug, Deserialize)]
@@ -103,7 +109,7 @@ impl Campaign {
             return Err("--seeds: at least one seed per grid point".into());
         }
         let seeds: Vec<u64> = (0..seeds).map(|k| first.wrapping_add(k)).collect();
-        let campaign = Self { file: file.to_string(), text, axes, seeds, duration };
+        let campaign = Self { file: file.to_string(), text, axes, seeds, duration, perturb: Perturbation::default() };
         let runs = campaign.axes.iter().try_fold(campaign.seeds.len(), |n, a| n.checked_mul(a.values.len()));
         match runs {
             Some(n) if n <= MAX_RUNS => Ok(campaign),
@@ -120,7 +126,16 @@ impl Campaign {
         let scenario_text = std::fs::read_to_string(&scenario)
             .map_err(|e| format!("{}: campaign.scenario: {e}", scenario.display()))?;
         let axes = c.vary.iter().map(VarySection::axis).collect::<Result<Vec<_>, _>>()?;
-        Self::new(&scenario.display().to_string(), scenario_text, axes, c.seeds.unwrap_or(1), c.duration)
+        c.perturb.check()?;
+        let campaign =
+            Self::new(&scenario.display().to_string(), scenario_text, axes, c.seeds.unwrap_or(1), c.duration)?;
+        Ok(campaign.with_perturbation(c.perturb))
+    }
+
+    /// The campaign with each run's drone starts moved by `p`.
+    pub fn with_perturbation(mut self, p: Perturbation) -> Self {
+        self.perturb = p;
+        self
     }
 
     /// Every run, the first axis varying slowest and the seed fastest.
@@ -155,6 +170,7 @@ impl Campaign {
         for (axis, value) in self.axes.iter().zip(&r.values) {
             key_path::set(&mut doc, &axis.key, value).map_err(|e| format!("--vary {e}"))?;
         }
+        self.perturb.apply(&mut doc, r.seed)?;
         key_path::set(&mut doc, "simulation.seed", &Value::Integer(r.seed as i64)).map_err(|e| format!("seed: {e}"))?;
         if let Some(d) = self.duration {
             key_path::set(&mut doc, "simulation.duration", &Value::Float(d)).map_err(|e| format!("duration: {e}"))?;
