@@ -51,6 +51,22 @@ fn unknown_keys_are_refused_with_their_path_and_line() {
 }
 
 #[test]
+fn an_unknown_anti_windup_law_is_refused_and_old_files_keep_the_printed_one() {
+    let (key, line, column, detail) = error_after("law = \"printed_direction\"", "law = \"sideways\"");
+    assert_eq!(key, "controller.collision_free_formation.anti_windup.law");
+    assert!(line > 1 && column == 7, "{line}:{column}");
+    assert!(detail.contains("expected `auxiliary` or `printed_direction`"), "{detail}");
+    // without the key the printed law (reading R7) is read, as before the key existed
+    let text = shipped_text();
+    let old: String = text.lines().filter(|l| !l.starts_with("law = ")).map(|l| format!("{l}\n")).collect();
+    let (Scenario { controller: new, .. }, Scenario { controller: before, .. }) = (
+        Scenario::from_toml(&text, "p0.toml").expect("shipped"),
+        Scenario::from_toml(&old, "p0.toml").expect("without the key"),
+    );
+    assert_eq!(new, before);
+}
+
+#[test]
 fn a_non_positive_mass_is_refused() {
     let (key, _, _, detail) = error_after("mass = 215.0", "mass = -5.0");
     assert_eq!(key, "agents[2].mass");

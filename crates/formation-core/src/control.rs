@@ -17,7 +17,8 @@ pub mod target_fencing;
 pub use attitude_loop::{AttitudeLoop, AttitudeLoopParams};
 pub use cascade_pid::{CascadeCommand, CascadePid, CascadePidParams};
 pub use collision_free_formation::{
-    CollisionFreeFormation, CollisionFreeFormationParams, DisturbanceSign, FormationCommand, SaturationScope,
+    AntiWindupLaw, CollisionFreeFormation, CollisionFreeFormationParams, DEFAULT_AUXILIARY_THRESHOLD, DisturbanceSign,
+    FormationCommand, SaturationScope,
 };
 pub use consensus_formation::{ConsensusFormation, ConsensusFormationParams};
 pub use delay_synchronization::{DelaySyncCommand, DelaySynchronization, DelaySynchronizationParams};

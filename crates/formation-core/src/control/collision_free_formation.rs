@@ -7,7 +7,10 @@
 //! Readings (docs/papers.md, P0): the estimate `d_hat_i` is subtracted in the inertial
 //! frame (P0 prints `+ d_hat_i` outside `R_i^-1`, which would double the disturbance),
 //! and by default `F_max` bounds the manoeuvring part of the command, not the trim
-//! `R^T(-alpha - m eps)` that holds a 2 kN aircraft in the air.
+//! `R^T(-alpha - m eps)` that holds a 2 kN aircraft in the air. The anti-windup state
+//! follows the printed law by default (reading R7, which keeps the direction of `xi(0)`, a
+//! fixed axis of the world); [`AntiWindupLaw::Auxiliary`] is the heading-free auxiliary
+//! system driven by the deficiency (reading R9).
 
 use crate::actuation::Actuation;
 use crate::controller::{Controller, TermSink};
@@ -20,7 +23,7 @@ use crate::observation::Observation;
 use crate::observer::{Eso, EsoParams};
 use crate::potential::{BarrierParams, BarrierPotential};
 use crate::real::Real;
-use crate::saturation::{AntiWindup, AntiWindupParams, saturate_norm};
+use crate::saturation::{AntiWindup, AntiWindupParams, AuxiliaryAntiWindup, saturate_norm};
 use crate::state::OwnState;
 
 /// What `F_max` bounds.
@@ -45,6 +48,60 @@ pub enum DisturbanceSign {
     AsPrinted,
 }
 
+/// Which law drives the anti-windup state `xi_i` (P0 section 3.1).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Deserialize, serde::Serialize), serde(rename_all = "snake_case"))]
+pub enum AntiWindupLaw {
+    /// the auxiliary system driven by `R dF`, `xi(0) = 0` (reading R9): turns with the world
+    Auxiliary,
+    /// `xi' = xi/|xi|^2 v^T(-k1 xi + R dF)` as printed (reading R7): `xi` keeps the direction
+    /// of `xi(0)`, a fixed axis of the world
+    #[default]
+    PrintedDirection,
+}
+
+/// Default radius `mu` [N] of the ball inside which the auxiliary law drops its correction.
+pub const DEFAULT_AUXILIARY_THRESHOLD: f64 = 0.1;
+
+/// The anti-windup state under either law.
+#[derive(Clone, Copy, Debug)]
+enum Compensator<T: Real> {
+    Printed(AntiWindup<T>),
+    Auxiliary(AuxiliaryAntiWindup<T>),
+}
+
+impl<T: Real> Compensator<T> {
+    fn new(law: AntiWindupLaw, params: AntiWindupParams<T>, threshold: T) -> Result<Self, ParamError> {
+        Ok(match law {
+            AntiWindupLaw::PrintedDirection => Self::Printed(AntiWindup::new(params)?),
+            AntiWindupLaw::Auxiliary => {
+                Self::Auxiliary(AuxiliaryAntiWindup::new(params.gain, threshold, params.initial)?)
+            }
+        })
+    }
+
+    fn state(&self) -> Vec3<T> {
+        match self {
+            Self::Printed(a) => a.state(),
+            Self::Auxiliary(a) => a.state(),
+        }
+    }
+
+    fn compensation(&self) -> Vec3<T> {
+        match self {
+            Self::Printed(a) => a.compensation(),
+            Self::Auxiliary(a) => a.compensation(),
+        }
+    }
+
+    fn update(&mut self, velocity: &Vec3<T>, deficiency: &Vec3<T>, dt: T) -> bool {
+        match self {
+            Self::Printed(a) => a.update(velocity, deficiency, dt),
+            Self::Auxiliary(a) => a.update(velocity, deficiency, dt),
+        }
+    }
+}
+
 /// Parameters of the P0 controller (P0 Table 1).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CollisionFreeFormationParams<T: Real> {
@@ -56,8 +113,12 @@ pub struct CollisionFreeFormationParams<T: Real> {
     pub max_force: T,
     /// what `F_max` bounds
     pub saturation_scope: SaturationScope,
-    /// anti-windup compensator (`k_i1`, `xi_i(0)`)
+    /// anti-windup compensator (`k_i1`, `xi_i(0)`; the floor of the printed law)
     pub anti_windup: AntiWindupParams<T>,
+    /// the law that drives `xi_i`
+    pub anti_windup_law: AntiWindupLaw,
+    /// radius `mu` [N] of the auxiliary law's ball
+    pub anti_windup_threshold: T,
     /// formation (potential) gain `k_i2` [-]
     pub formation_gain: T,
     /// barrier potential (`K_a`, `d_ij`)
@@ -67,7 +128,7 @@ pub struct CollisionFreeFormationParams<T: Real> {
 }
 
 impl<T: Real> CollisionFreeFormationParams<T> {
-    /// P0 Table 1 on the given model.
+    /// P0 Table 1 on the given model, with the default readings.
     pub fn p0(model: OnboardModel<T>) -> Self {
         Self {
             model,
@@ -75,6 +136,8 @@ impl<T: Real> CollisionFreeFormationParams<T> {
             max_force: crate::math::cst(50.0),
             saturation_scope: SaturationScope::default(),
             anti_windup: AntiWindupParams::default(),
+            anti_windup_law: AntiWindupLaw::default(),
+            anti_windup_threshold: crate::math::cst(DEFAULT_AUXILIARY_THRESHOLD),
             formation_gain: crate::math::cst(100.0),
             barrier: BarrierParams::default(),
             disturbance_sign: DisturbanceSign::default(),
@@ -112,7 +175,7 @@ pub struct FormationCommand<T: Real> {
 pub struct CollisionFreeFormation<T: Real> {
     params: CollisionFreeFormationParams<T>,
     eso: Eso<T>,
-    anti_windup: AntiWindup<T>,
+    anti_windup: Compensator<T>,
     barrier: BarrierPotential<T>,
     /// lift of the last applied command, for the induced drag [N]
     last_lift: T,
@@ -129,7 +192,7 @@ impl<T: Real> CollisionFreeFormation<T> {
         Ok(Self {
             params,
             eso: Eso::new(params.eso, mass)?,
-            anti_windup: AntiWindup::new(params.anti_windup)?,
+            anti_windup: Compensator::new(params.anti_windup_law, params.anti_windup, params.anti_windup_threshold)?,
             barrier: BarrierPotential::new(params.barrier)?,
             last_lift: mass
                 * match params.model {
@@ -346,7 +409,9 @@ mod tests {
     #[test]
     fn in_agreement_and_far_apart_the_command_is_trim() {
         let mut c = controller(OnboardModel::FixedWing(FixedWingParams::<f64>::default()));
-        c.anti_windup = AntiWindup::new(AntiWindupParams { initial: [0.0; 3], ..Default::default() }).unwrap();
+        c.anti_windup = Compensator::Printed(
+            AntiWindup::new(AntiWindupParams { initial: [0.0; 3], ..Default::default() }).unwrap(),
+        );
         let own = level_flight(60.0);
         let rx = [Received { weight: 5.0, message: Message::new(1, 0.0, Vec3::new(500.0, 0.0, 0.0), own.velocity) }];
         let cmd = c.tick(&Observation { received: &rx, ..Observation::alone(0.0, own) }, 0.01);

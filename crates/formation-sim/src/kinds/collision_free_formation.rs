@@ -1,11 +1,11 @@
 //! P0's kind: ESO, saturation with anti-windup, barrier potentials and delayed consensus
 //! (`[controller.collision_free_formation]`).
 
-use formation_core::control::{CollisionFreeFormation, CollisionFreeFormationParams, SaturationScope};
+use formation_core::control::{AntiWindupLaw, CollisionFreeFormation, CollisionFreeFormationParams, SaturationScope};
 use formation_core::model::OnboardModel;
 use formation_core::observer::Eso;
 use formation_core::potential::BarrierPotential;
-use formation_core::saturation::AntiWindup;
+use formation_core::saturation::{AntiWindup, AuxiliaryAntiWindup};
 use formation_core::{OwnState, ParamError};
 
 use super::controller_kind::{AgentContext, ControllerKind, FilterPoint};
@@ -66,14 +66,22 @@ fn controller(
         eso: c.eso,
         max_force: c.max_force,
         saturation_scope: c.saturation_scope,
-        anti_windup: c.anti_windup,
+        anti_windup: c.anti_windup.params(),
+        anti_windup_law: c.anti_windup.law,
+        anti_windup_threshold: c.anti_windup.threshold,
         formation_gain: c.formation_gain,
         barrier: c.barrier,
         disturbance_sign: c.disturbance_sign,
     };
     let key = ctx.key;
     Eso::new(c.eso, agent.mass).map_err(|e| param_error(ctx, &format!("{key}.eso"), e))?;
-    AntiWindup::new(c.anti_windup).map_err(|e| param_error(ctx, &format!("{key}.anti_windup"), e))?;
+    match c.anti_windup.law {
+        AntiWindupLaw::PrintedDirection => AntiWindup::new(c.anti_windup.params()).map(|_| ()),
+        AntiWindupLaw::Auxiliary => {
+            AuxiliaryAntiWindup::new(c.anti_windup.gain, c.anti_windup.threshold, c.anti_windup.initial).map(|_| ())
+        }
+    }
+    .map_err(|e| param_error(ctx, &format!("{key}.anti_windup"), e))?;
     BarrierPotential::new(c.barrier).map_err(|e| param_error(ctx, &format!("{key}.barrier"), e))?;
     let mut ctrl = CollisionFreeFormation::new(params).map_err(|e| match e.parameter() {
         "mass" => param_error(ctx, &format!("agents[{}]", ctx.index), e),

@@ -1,6 +1,6 @@
 //! The `[controller.<kind>]` section: the on-board controller every drone runs.
 
-use formation_core::control::{DisturbanceSign, SaturationScope};
+use formation_core::control::{AntiWindupLaw, DEFAULT_AUXILIARY_THRESHOLD, DisturbanceSign, SaturationScope};
 use formation_core::observer::EsoParams;
 use formation_core::observer::LeaderEstimatorParams;
 use formation_core::potential::BarrierParams;
@@ -132,10 +132,44 @@ pub struct CollisionFreeFormationConfig {
     pub warm_start_observer: bool,
     /// extended state observer (`delta`, `l`, `gain_form`)
     pub eso: EsoParams<f64>,
-    /// anti-windup compensator (`gain` = `k_i1`, `initial` = `xi_i(0)`)
-    pub anti_windup: AntiWindupParams<f64>,
+    /// anti-windup compensator (`gain` = `k_i1`, `initial` = `xi_i(0)`, `law`, `threshold`)
+    pub anti_windup: AntiWindupConfig,
     /// barrier potential (`gain` = `K_a`, `safety_distance` = `d_ij`)
     pub barrier: BarrierParams<f64>,
+}
+
+/// P0's anti-windup compensator (`[controller.collision_free_formation.anti_windup]`).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AntiWindupConfig {
+    /// gain `k_i1` [1/s]
+    pub gain: f64,
+    /// initial state `xi_i(0)` [N] (P0 Table 1: `[1, 1, 1]`; zero keeps the auxiliary law heading-free)
+    pub initial: [f64; 3],
+    /// regularisation floor of `|xi|^2` [N^2] of the printed law
+    #[serde(default = "default_floor")]
+    pub floor: f64,
+    /// `printed_direction` (reading R7, default) or `auxiliary` (driven by the deficiency, R9)
+    #[serde(default)]
+    pub law: AntiWindupLaw,
+    /// radius `mu` [N] of the auxiliary law's ball (default 0.1)
+    #[serde(default = "default_threshold")]
+    pub threshold: f64,
+}
+
+fn default_floor() -> f64 {
+    AntiWindupParams::<f64>::default().floor
+}
+
+fn default_threshold() -> f64 {
+    DEFAULT_AUXILIARY_THRESHOLD
+}
+
+impl AntiWindupConfig {
+    /// The core parameters of either law.
+    pub fn params(&self) -> AntiWindupParams<f64> {
+        AntiWindupParams { gain: self.gain, initial: self.initial, floor: self.floor }
+    }
 }
 
 impl ControllerConfig {
