@@ -38,6 +38,7 @@ pub mod slung_load_control_config;
 pub mod target_config;
 pub mod target_fencing_config;
 pub mod topology_config;
+pub mod transform;
 pub mod vector_profile;
 
 pub use agents::AgentConfig;
