@@ -158,6 +158,19 @@ fn turned_profile(turn: &Turn, p: &VectorProfile) -> Vec<VectorProfile> {
     }
 }
 
+/// Force disturbances turned with the world (a sinusoid may become several entries).
+fn turned_forces(turn: &Turn, forces: &[ForceDisturbance]) -> Vec<ForceDisturbance> {
+    forces
+        .iter()
+        .flat_map(|f| {
+            let agents = f.agents.clone();
+            turned_profile(turn, &f.profile)
+                .into_iter()
+                .map(move |profile| ForceDisturbance { agents: agents.clone(), profile })
+        })
+        .collect()
+}
+
 impl Scenario {
     /// The scenario with the whole world turned by `degrees` about the vertical axis.
     pub fn rotated_about_vertical(&self, degrees: f64) -> Result<Scenario, TransformError> {
@@ -176,17 +189,10 @@ impl Scenario {
             l.position = turn.vector(l.position);
             l.heading_deg = turn.heading(l.heading_deg);
         }
-        s.disturbance.forces = self
-            .disturbance
-            .forces
-            .iter()
-            .flat_map(|f| {
-                let agents = f.agents.clone();
-                turned_profile(&turn, &f.profile)
-                    .into_iter()
-                    .map(move |profile| ForceDisturbance { agents: agents.clone(), profile })
-            })
-            .collect();
+        turn_plant(&turn, &s.plant)?;
+        if !matches!(self.plant, PlantConfig::KinematicFixedWing(_)) {
+            s.disturbance.forces = turned_forces(&turn, &self.disturbance.forces);
+        }
         let wind = &mut s.disturbance.wind;
         wind.mean = turn.vector(wind.mean);
         wind.gusts = wind.gusts.iter().flat_map(|g| turned_profile(&turn, g)).collect();
@@ -206,7 +212,6 @@ impl Scenario {
             o.center = turn.vector(o.center);
             o.rotation = turn.axis_angle(o.rotation);
         }
-        turn_plant(&turn, &mut s.plant)?;
         turn_controller(&turn, &mut s.controller, "controller")?;
         if let Some(c) = &mut s.compare {
             for (k, v) in c.variants.iter_mut().enumerate() {
@@ -260,6 +265,12 @@ impl Scenario {
         if order.len() != n {
             return Err(refuse("agents", "the order is not a permutation of the agents"));
         }
+        if self.disturbance.wind.turbulence.is_some() {
+            return Err(refuse(
+                "disturbance.wind.turbulence",
+                "each drone's Dryden stream is drawn by its index: relabelled drones draw other realisations",
+            ));
+        }
         let mut s = self.clone();
         s.agents = order.iter().map(|&old| self.agents[old].clone()).collect();
         let links = self.network.topology.links(n).map_err(|e| refuse("network.topology", &e.to_string()))?;
@@ -307,19 +318,18 @@ fn relabel_controller(c: &mut ControllerConfig, order: &[usize]) -> Result<(), T
     Ok(())
 }
 
-fn turn_plant(turn: &Turn, plant: &mut PlantConfig) -> Result<(), TransformError> {
-    let PlantConfig::QuadrotorSlungLoad(p) = plant else { return Ok(()) };
-    p.load.position = turn.vector(p.load.position);
-    p.load.velocity = turn.vector(p.load.velocity);
-    if let Some(g) = &mut p.wind {
-        let key = "plant.quadrotor_slung_load.wind_gust";
-        if g.period[0] != g.period[1] && !turn.is_quarter() {
-            return Err(refuse(key, "x and y follow sinusoids of different periods"));
-        }
-        g.amplitude = turn.vector(g.amplitude);
-        g.period = turn.axes(g.period);
-        g.gust = turn.vector(g.gust);
+/// The kinematic fixed-wing reads a drone's "force" as the input disturbance
+/// `[d_V, d_chi, d_gamma]` (P1 section 5.4), which does not turn; a quadrotor starts at yaw 0
+/// whatever the world (`[[agents]]` has no initial attitude), so a turned world would start it
+/// turned against its heading.
+fn turn_plant(turn: &Turn, plant: &PlantConfig) -> Result<(), TransformError> {
+    if matches!(plant, PlantConfig::Quadrotor(_) | PlantConfig::QuadrotorSlungLoad(_)) {
+        return Err(refuse(
+            "agents",
+            "a quadrotor starts at yaw 0 in any world (no initial attitude key): a turned world is another manoeuvre",
+        ));
     }
+    let _ = turn;
     Ok(())
 }
 
