@@ -4,8 +4,9 @@
 mod common;
 
 use common::{claim, load, run, temp_dir};
+use formation_core::control::AntiWindupLaw;
 use formation_sim::network::DelayProfile;
-use formation_sim::scenario::{DoubleIntegratorConfig, PlantConfig};
+use formation_sim::scenario::{ControllerConfig, DoubleIntegratorConfig, PlantConfig};
 use formation_sim::world::WindConfig;
 
 const SAFETY_DISTANCE: f64 = 10.0;
@@ -140,4 +141,45 @@ fn unbounded_the_sampled_barrier_catapults_at_100_hz_and_holds_at_2_khz() {
     let s = run(scenario, None);
     eprintln!("unbounded at 2 kHz: closest approach {:.4} m", claim(&s, "P0-C1"));
     assert!(claim(&s, "P0-C1") > SAFETY_DISTANCE);
+}
+
+/// P0 turned by `degrees` about the vertical under `law`, `xi(0)` as each law has it: Table
+/// 1's `[1, 1, 1]` in the fixed axes for the printed law, zero for the auxiliary one.
+fn turned_p0(degrees: f64, law: AntiWindupLaw) -> formation_sim::Scenario {
+    let mut s = load("p0_collision_free_formation").rotated_about_vertical(degrees).unwrap_or_else(|e| panic!("{e}"));
+    let ControllerConfig::CollisionFreeFormation(c) = &mut s.controller else { unreachable!("P0's controller") };
+    c.anti_windup.law = law;
+    c.anti_windup.initial = if law == AntiWindupLaw::PrintedDirection { [1.0; 3] } else { [0.0; 3] };
+    s
+}
+
+/// The run to its end or its divergence: the summary, and the error if it stopped.
+fn run_to_end(scenario: formation_sim::Scenario) -> (formation_sim::Summary, Option<String>) {
+    let scenario = scenario.validated("", "<test>").unwrap_or_else(|e| panic!("{e}"));
+    let options = formation_sim::RunOptions { log: None };
+    let mut sim = formation_sim::Simulation::new(scenario, "<test>", options).unwrap_or_else(|e| panic!("{e}"));
+    let stopped = sim.run(&mut |_, _| {}).err().map(|e| e.to_string());
+    (sim.finish().unwrap_or_else(|e| panic!("{e}")), stopped)
+}
+
+#[test]
+fn the_printed_anti_windup_depends_on_the_heading_and_the_auxiliary_one_does_not() {
+    // reading R7: xi only scales along [1, 1, 1]; flying west the run stalls (docs/papers.md, P0 R9)
+    let (west, stopped) = run_to_end(turned_p0(180.0, AntiWindupLaw::PrintedDirection));
+    assert!(stopped.as_deref().is_some_and(|e| e.contains("stalls")), "{stopped:?}");
+    assert!(west.simulated_time < 110.0, "stopped at {} s", west.simulated_time);
+    // reading R9: the same run at every heading
+    let (east, none) = run_to_end(turned_p0(0.0, AntiWindupLaw::Auxiliary));
+    assert!(none.is_none(), "{none:?}");
+    for degrees in [90.0, 180.0, 270.0] {
+        let (turned, stopped) = run_to_end(turned_p0(degrees, AntiWindupLaw::Auxiliary));
+        assert!(stopped.is_none(), "{degrees} deg: {stopped:?}");
+        for id in ["P0-C1", "P0-C2", "P0-C3", "P0-C4"] {
+            let (a, b) = (claim(&east, id), claim(&turned, id));
+            assert!((a - b).abs() <= 1e-9 * a.abs().max(1.0), "{degrees} deg, {id}: {a} against {b}");
+        }
+    }
+    // ... but, with the compensation held inside k1 mu = 0.05 N, a pair comes within d_ij
+    assert!(claim(&east, "P0-C1") < SAFETY_DISTANCE, "C1 = {} m", claim(&east, "P0-C1"));
+    assert!(claim(&east, "P0-C3") < 0.1);
 }

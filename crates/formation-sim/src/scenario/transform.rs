@@ -393,3 +393,54 @@ fn turn_reference(
 pub fn rotate_about_vertical(degrees: f64, v: Vec3<f64>) -> Vec3<f64> {
     Vec3::from(Turn::new(degrees).vector([v.x, v.y, v.z]))
 }
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod tests {
+    use super::*;
+
+    fn at(p: &VectorProfile, t: f64) -> [f64; 3] {
+        match *p {
+            VectorProfile::Sinusoid { amplitude, frequency, phase, offset } => {
+                core::array::from_fn(|k| amplitude[k] * (frequency[k] * t + phase[k]).sin() + offset[k])
+            }
+            _ => unreachable!("sinusoids only"),
+        }
+    }
+
+    #[test]
+    fn quarter_turns_are_exact_and_compose() {
+        let v = [3.0, -2.0, 1.0];
+        assert_eq!(Turn::new(90.0).vector(v), [2.0, 3.0, 1.0]);
+        assert_eq!(Turn::new(180.0).vector(v), [-3.0, 2.0, 1.0]);
+        assert_eq!(Turn::new(-90.0).vector(v), Turn::new(270.0).vector(v));
+        let odd = Turn::new(37.0).vector(Turn::new(-37.0).vector(v));
+        assert!((0..3).all(|k| (odd[k] - v[k]).abs() < 1e-12));
+    }
+
+    #[test]
+    fn a_sinusoid_with_different_axes_is_split_into_parts_that_sum_to_the_turned_one() {
+        let p = VectorProfile::Sinusoid {
+            amplitude: [15.0, 10.0, 5.0],
+            frequency: [0.2, 0.15, 0.3],
+            phase: [0.0, 0.5, 0.0],
+            offset: [1.0, 2.0, 3.0],
+        };
+        let turn = Turn::new(37.0);
+        let parts = turned_profile(&turn, &p);
+        assert_eq!(parts.len(), 3);
+        for t in [0.0, 1.3, 7.9] {
+            let sum = parts.iter().map(|q| at(q, t)).fold([0.0; 3], |a, b| core::array::from_fn(|k| a[k] + b[k]));
+            let want = turn.vector(at(&p, t));
+            assert!((0..3).all(|k| (sum[k] - want[k]).abs() < 1e-12), "{sum:?} against {want:?}");
+        }
+        // at a quarter turn the axes swap instead
+        assert_eq!(turned_profile(&Turn::new(90.0), &p).len(), 1);
+    }
+
+    #[test]
+    fn a_frame_turns_with_the_world() {
+        let turned = Turn::new(90.0).axis_angle([0.0; 3]);
+        assert!((turned[2] - core::f64::consts::FRAC_PI_2).abs() < 1e-12 && turned[0].abs() < 1e-12);
+    }
+}
