@@ -6,7 +6,7 @@ use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result, bail};
 use clap::{Parser, Subcommand};
-use formation_sim::{RunOptions, Scenario, Simulation, Summary};
+use formation_sim::{RunOptions, Scenario, Summary, firmware_link};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 /// Distributed drone-formation control: run a paper's scenario, check its claims.
@@ -41,6 +41,10 @@ enum Command {
         /// also write `report.html`: the claims and the run's figures on one page
         #[arg(long, conflicts_with = "no_log")]
         report: bool,
+        /// serve every drone's P0 tick from the f32 firmware image: `qemu` (emulated
+        /// Cortex-M4F, docs/embedded.md) or `host-f32` (the same frame server in-process)
+        #[arg(long, value_name = "qemu|host-f32")]
+        firmware: Option<String>,
     },
     /// Write the HTML report of a recorded run (`summary.json` beside the log is used when present).
     Report {
@@ -105,8 +109,8 @@ fn main() -> ExitCode {
 
 fn run_cli(cli: Cli) -> Result<ExitCode> {
     match cli.command {
-        Command::Run { file, out, seed, duration, strict, no_log, report } => {
-            run(&file, out, seed, duration, RunFlags { strict, no_log, report })
+        Command::Run { file, out, seed, duration, strict, no_log, report, firmware } => {
+            run(&file, out, seed, duration, RunFlags { strict, no_log, report, firmware })
         }
         Command::Report { log, out } => {
             let out = out.unwrap_or_else(|| log.with_file_name("report.html"));
@@ -226,6 +230,7 @@ struct RunFlags {
     strict: bool,
     no_log: bool,
     report: bool,
+    firmware: Option<String>,
 }
 
 fn run(
@@ -235,13 +240,14 @@ fn run(
     duration: Option<f64>,
     flags: RunFlags,
 ) -> Result<ExitCode> {
-    let RunFlags { strict, no_log, report } = flags;
+    let RunFlags { strict, no_log, report, firmware } = flags;
     let scenario = load(file, seed, duration)?;
     let out = out.unwrap_or_else(|| PathBuf::from("out").join(&scenario.name));
     std::fs::create_dir_all(&out).with_context(|| format!("{}: cannot create the output folder", out.display()))?;
     let log = (!no_log).then(|| out.join("run.mcap"));
     let name = scenario.name.clone();
-    let mut sim = Simulation::new(scenario, &file.display().to_string(), RunOptions { log: log.clone() })?;
+    let options = RunOptions { log: log.clone() };
+    let mut sim = firmware_link::simulation(scenario, &file.display().to_string(), options, firmware.as_deref())?;
 
     let started = Instant::now();
     let bar = ProgressBar::with_draw_target(Some(sim.progress().1), ProgressDrawTarget::hidden());

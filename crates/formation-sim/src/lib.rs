@@ -17,6 +17,7 @@ pub mod comparison;
 pub mod config_error;
 pub mod dmpc;
 pub mod error;
+pub mod firmware_link;
 pub mod gust;
 pub mod integrate;
 pub mod kinds;

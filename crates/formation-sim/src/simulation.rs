@@ -98,13 +98,35 @@ pub struct AgentObservation {
     pub sensed: Vec<SensedNeighbour<f64>>,
 }
 
+/// The integrator `settings` ask for, over a state of `len` components.
+fn integrator_of(settings: &crate::scenario::SimulationSettings, len: usize) -> Integrator {
+    match settings.integrator {
+        IntegratorKind::Rk4 => Integrator::Rk4(Rk4::new(len, settings.physics_substeps)),
+        IntegratorKind::Dopri5 => Integrator::Dopri5(DormandPrince::new(len, settings.rtol, settings.atol)),
+    }
+}
+
 impl Simulation {
     /// Builds the run of a validated scenario. `source` names the scenario file in logs.
     pub fn new(scenario: Scenario, source: &str, options: RunOptions) -> Result<Self, SimError> {
+        let controllers = crate::kinds::build_agent_controllers(&scenario)?;
+        Self::with_controllers(scenario, source, options, controllers)
+    }
+
+    /// Builds the run with the given controllers, one per drone, in place of the ones the
+    /// scenario's kind builds (the firmware in the loop: `firmware_link`).
+    pub fn with_controllers(
+        scenario: Scenario,
+        source: &str,
+        options: RunOptions,
+        controllers: Vec<Box<dyn AgentController>>,
+    ) -> Result<Self, SimError> {
         let n = scenario.agents.len();
+        if controllers.len() != n {
+            return Err(SimError::Commands(format!("{} controllers given for {n} agents", controllers.len())));
+        }
         let seed = scenario.simulation.seed;
         let plant = crate::kinds::build_plant(&scenario);
-        let controllers = crate::kinds::build_agent_controllers(&scenario)?;
         let x = plant.initial_state();
         let own: Vec<OwnState<f64>> = (0..n).map(|i| plant.own_state(&x, i)).collect();
         let initial: Vec<Message<f64>> = own
@@ -119,10 +141,7 @@ impl Simulation {
         let network = Network::new(&scenario.network, n, seed, &initial).map_err(|e| e.within("network"))?;
         let world = Disturbances::new(&scenario.disturbance, n, seed).map_err(|e| e.within("disturbance"))?;
         let settings = &scenario.simulation;
-        let integrator = match settings.integrator {
-            IntegratorKind::Rk4 => Integrator::Rk4(Rk4::new(x.len(), settings.physics_substeps)),
-            IntegratorKind::Dopri5 => Integrator::Dopri5(DormandPrince::new(x.len(), settings.rtol, settings.atol)),
-        };
+        let integrator = integrator_of(settings, x.len());
         let dt = settings.control_period;
         let extensions = extensions_of(&scenario)?;
         let senses = extensions.iter().any(|e| e.senses());

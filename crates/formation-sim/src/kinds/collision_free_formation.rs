@@ -43,8 +43,29 @@ impl ControllerKind for CollisionFreeFormationConfig {
     }
 }
 
+/// Drone `ctx.index`'s P0 parameters (the on-board model chosen by `onboard_model`), unchecked.
+pub fn params(c: &CollisionFreeFormationConfig, ctx: &AgentContext<'_>) -> CollisionFreeFormationParams<f64> {
+    let agent = ctx.agent();
+    let model = match (c.onboard_model, ctx.plant) {
+        (OnboardModelChoice::Plant, PlantConfig::FixedWingPointMass(p)) => {
+            OnboardModel::FixedWing(p.airframe(agent.mass))
+        }
+        _ => OnboardModel::DoubleIntegrator { mass: agent.mass },
+    };
+    CollisionFreeFormationParams {
+        model,
+        eso: c.eso,
+        max_force: c.max_force,
+        saturation_scope: c.saturation_scope,
+        anti_windup: c.anti_windup,
+        formation_gain: c.formation_gain,
+        barrier: c.barrier,
+        disturbance_sign: c.disturbance_sign,
+    }
+}
+
 /// Drone `ctx.index`'s P0 controller, its parameters checked block by block.
-fn controller(
+pub fn controller(
     c: &CollisionFreeFormationConfig,
     ctx: &AgentContext<'_>,
 ) -> Result<CollisionFreeFormation<f64>, ConfigError> {
@@ -55,22 +76,7 @@ fn controller(
         ));
     }
     let agent = ctx.agent();
-    let model = match (c.onboard_model, ctx.plant) {
-        (OnboardModelChoice::Plant, PlantConfig::FixedWingPointMass(p)) => {
-            OnboardModel::FixedWing(p.airframe(agent.mass))
-        }
-        _ => OnboardModel::DoubleIntegrator { mass: agent.mass },
-    };
-    let params = CollisionFreeFormationParams {
-        model,
-        eso: c.eso,
-        max_force: c.max_force,
-        saturation_scope: c.saturation_scope,
-        anti_windup: c.anti_windup,
-        formation_gain: c.formation_gain,
-        barrier: c.barrier,
-        disturbance_sign: c.disturbance_sign,
-    };
+    let params = params(c, ctx);
     let key = ctx.key;
     Eso::new(c.eso, agent.mass).map_err(|e| param_error(ctx, &format!("{key}.eso"), e))?;
     AntiWindup::new(c.anti_windup).map_err(|e| param_error(ctx, &format!("{key}.anti_windup"), e))?;
