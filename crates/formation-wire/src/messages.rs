@@ -264,9 +264,15 @@ pub fn encode_command(drone: u8, c: &FormationCommand<f32>, d_hat: &Vec3<f32>, o
             w.vec3(v);
         }
         let f = c.flags;
-        w.u8(u8::from(f.saturated) * SATURATED
-            | u8::from(f.non_finite_input) * NON_FINITE_INPUT
-            | u8::from(f.barrier_breached) * BARRIER_BREACHED);
+        let mut bits = 0;
+        for (set, bit) in
+            [(f.saturated, SATURATED), (f.non_finite_input, NON_FINITE_INPUT), (f.barrier_breached, BARRIER_BREACHED)]
+        {
+            if set {
+                bits |= bit;
+            }
+        }
+        w.u8(bits);
     })
 }
 

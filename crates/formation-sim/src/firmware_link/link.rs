@@ -85,7 +85,7 @@ impl Link {
         let (tx, frames) = channel();
         std::thread::spawn(move || {
             let mut d = Deframer::new();
-            for byte in stdout.bytes() {
+            for byte in std::io::BufReader::new(stdout).bytes() {
                 let Ok(b) = byte else { break };
                 if d.push(b) {
                     let (kind, payload) = d.frame();
@@ -122,7 +122,7 @@ impl Link {
             }
             Self::InProcess(server, out) => {
                 let mut d = Deframer::new();
-                let complete = frame.iter().fold(false, |done, &b| d.push(b) || done);
+                let complete = frame.iter().any(|&b| d.push(b));
                 if !complete {
                     return Err(FirmwareError::Link("a frame that does not decode".into()));
                 }
