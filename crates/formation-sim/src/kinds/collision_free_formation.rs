@@ -43,17 +43,8 @@ impl ControllerKind for CollisionFreeFormationConfig {
     }
 }
 
-/// Drone `ctx.index`'s P0 controller, its parameters checked block by block.
-fn controller(
-    c: &CollisionFreeFormationConfig,
-    ctx: &AgentContext<'_>,
-) -> Result<CollisionFreeFormation<f64>, ConfigError> {
-    if matches!(ctx.plant, PlantConfig::Quadrotor(_)) {
-        return Err(ConfigError::new(
-            "plant",
-            "`collision_free_formation` commands forces, which `[plant.quadrotor]` cannot realise",
-        ));
-    }
+/// Drone `ctx.index`'s P0 parameters (the on-board model chosen by `onboard_model`), unchecked.
+pub fn params(c: &CollisionFreeFormationConfig, ctx: &AgentContext<'_>) -> CollisionFreeFormationParams<f64> {
     let agent = ctx.agent();
     let model = match (c.onboard_model, ctx.plant) {
         (OnboardModelChoice::Plant, PlantConfig::FixedWingPointMass(p)) => {
@@ -61,7 +52,7 @@ fn controller(
         }
         _ => OnboardModel::DoubleIntegrator { mass: agent.mass },
     };
-    let params = CollisionFreeFormationParams {
+    CollisionFreeFormationParams {
         model,
         eso: c.eso,
         max_force: c.max_force,
@@ -72,7 +63,22 @@ fn controller(
         formation_gain: c.formation_gain,
         barrier: c.barrier,
         disturbance_sign: c.disturbance_sign,
-    };
+    }
+}
+
+/// Drone `ctx.index`'s P0 controller, its parameters checked block by block.
+pub fn controller(
+    c: &CollisionFreeFormationConfig,
+    ctx: &AgentContext<'_>,
+) -> Result<CollisionFreeFormation<f64>, ConfigError> {
+    if matches!(ctx.plant, PlantConfig::Quadrotor(_)) {
+        return Err(ConfigError::new(
+            "plant",
+            "`collision_free_formation` commands forces, which `[plant.quadrotor]` cannot realise",
+        ));
+    }
+    let agent = ctx.agent();
+    let params = params(c, ctx);
     let key = ctx.key;
     Eso::new(c.eso, agent.mass).map_err(|e| param_error(ctx, &format!("{key}.eso"), e))?;
     match c.anti_windup.law {
