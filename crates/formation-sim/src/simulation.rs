@@ -312,6 +312,40 @@ impl Simulation {
         self.finish_step(t)
     }
 
+    /// Advances one control period with every on-board controller ticked as in [`Simulation::step`],
+    /// then `residuals` (one per drone, finite, of the plant's input kind) added to their commands;
+    /// each sum passes the controller's input limits (`Controller::bound_external`) and goes to the
+    /// same plant: a residual policy on top of the scenario's own controllers. Zero residuals give
+    /// the native step exactly.
+    pub fn step_with_residuals(&mut self, residuals: &[Actuation<f64>]) -> Result<(), SimError> {
+        let t = self.time();
+        let n = self.controllers.len();
+        if residuals.len() != n {
+            return Err(SimError::Commands(format!("{} residuals given for {n} agents", residuals.len())));
+        }
+        if let Some(i) = residuals.iter().position(|a| !all_finite(a)) {
+            return Err(SimError::Commands(format!("the residual of agent {i} is not finite")));
+        }
+        self.broadcast(t);
+        self.sense_world(t);
+        self.tick_all(t);
+        // a zero residual leaves the controller's command, within its limits by construction,
+        // as it is: bounding it again could move a saturated one by rounding
+        for (i, r) in residuals.iter().enumerate().filter(|(_, r)| !is_zero(r)) {
+            let sum = plus(self.inputs[i], *r)
+                .ok_or_else(|| SimError::Commands(format!("the residual of agent {i} is not of its command's kind")))?;
+            let (bounded, saturated) = self.controllers[i].bound_external(&self.own[i], sum);
+            let tick = &mut self.ticks[i];
+            tick.actuation = Some(bounded);
+            tick.flags.saturated |= saturated;
+            tick.effort = bounded.as_vec3().norm();
+            self.inputs[i] = bounded;
+        }
+        // the ticks sampled the drones under the controllers' own inputs: sample again
+        self.sampled_step = None;
+        self.finish_step(t)
+    }
+
     /// Outside `commands` in place of the controllers' outputs, through their input limits.
     fn apply_commands(&mut self, commands: &[Actuation<f64>]) {
         for (i, c) in commands.iter().enumerate() {
@@ -528,6 +562,39 @@ impl Simulation {
     }
 }
 
+/// Whether every number of `a` is finite.
+fn all_finite(a: &Actuation<f64>) -> bool {
+    let thrust = match a {
+        Actuation::ThrustTorque { thrust, .. } => *thrust,
+        _ => 0.0,
+    };
+    thrust.is_finite() && a.as_vec3().iter().all(|x| x.is_finite())
+}
+
+/// Whether every number of `a` is zero.
+fn is_zero(a: &Actuation<f64>) -> bool {
+    let thrust = match a {
+        Actuation::ThrustTorque { thrust, .. } => *thrust,
+        _ => 0.0,
+    };
+    thrust == 0.0 && a.as_vec3().iter().all(|x| *x == 0.0)
+}
+
+/// `a + b` number by number, when both are of one kind.
+fn plus(a: Actuation<f64>, b: Actuation<f64>) -> Option<Actuation<f64>> {
+    use Actuation as A;
+    Some(match (a, b) {
+        (A::Force(x), A::Force(y)) => A::Force(x + y),
+        (A::WindAxisForce(x), A::WindAxisForce(y)) => A::WindAxisForce(x + y),
+        (A::SpeedHeadingPath(x), A::SpeedHeadingPath(y)) => A::SpeedHeadingPath(x + y),
+        (A::ThrustLoadBank(x), A::ThrustLoadBank(y)) => A::ThrustLoadBank(x + y),
+        (A::ThrustTorque { thrust: t, torque: q }, A::ThrustTorque { thrust: u, torque: r }) => {
+            A::ThrustTorque { thrust: t + u, torque: q + r }
+        }
+        _ => return None,
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -593,6 +660,27 @@ mod tests {
         let mut bad = native.commands().to_vec();
         bad[3] = Actuation::WindAxisForce(Vec3::new(f64::NAN, 0.0, 0.0));
         assert!(matches!(driven.step_with(Some(&bad)), Err(SimError::Commands(_))));
+    }
+
+    #[test]
+    fn zero_residuals_leave_the_run_as_it_is() {
+        let mut native = Simulation::new(p0(), "p0", RunOptions::default()).expect("builds");
+        let mut residual = Simulation::new(p0(), "p0", RunOptions::default()).expect("builds");
+        let zero = vec![Actuation::WindAxisForce(Vec3::zeros()); 10];
+        for _ in 0..50 {
+            native.step().expect("steps");
+            residual.step_with_residuals(&zero).expect("steps");
+            assert_eq!(native.state(), residual.state());
+            assert_eq!(native.commands(), residual.commands());
+        }
+        let push = vec![Actuation::WindAxisForce(Vec3::new(20.0, 0.0, 0.0)); 10];
+        residual.step_with_residuals(&push).expect("steps");
+        native.step().expect("steps");
+        let (a, b) = (native.commands()[0].as_vec3(), residual.commands()[0].as_vec3());
+        assert!(b.x > a.x, "the residual thrust adds to the controller's: {} vs {}", b.x, a.x);
+        assert!(residual.step_with_residuals(&zero[1..]).is_err());
+        let force = vec![Actuation::Force(Vec3::zeros()); 10];
+        assert!(matches!(residual.step_with_residuals(&force), Err(SimError::Commands(_))));
     }
 
     #[test]
