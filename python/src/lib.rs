@@ -9,6 +9,7 @@ use pyo3::prelude::*;
 mod blocks;
 mod checkout;
 mod convert;
+mod env_support;
 mod errors;
 mod estimator_blocks;
 mod log;

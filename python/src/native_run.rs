@@ -50,17 +50,24 @@ impl NativeRun {
         let sim = self.sim_mut();
         let (done, total) = sim.progress();
         if n > 0 && done >= total {
-            return Err(SimulationError::new_err(format!(
-                "the run is over: {done} of {total} control periods done (t = {} s); call `summary()`, \
-                 or make a new `Simulation` with a longer `duration`",
-                sim.time()
-            )));
+            return Err(over(sim));
         }
         let mut signals = SignalCheck::default();
         for _ in 0..n.min(total.saturating_sub(done)) {
             signals.poll()?;
             sim.step_with(commands).map_err(|e| sim_error(&e))?;
         }
+        Ok(sim.time())
+    }
+
+    /// Advances one control period with the controllers ticked and `residuals` added to their
+    /// commands (`formation_sim::Simulation::step_with_residuals`); returns the simulated time [s].
+    pub fn advance_residual(&mut self, residuals: &[Actuation<f64>]) -> PyResult<f64> {
+        let sim = self.sim_mut();
+        if sim.is_finished() {
+            return Err(over(sim));
+        }
+        sim.step_with_residuals(residuals).map_err(|e| sim_error(&e))?;
         Ok(sim.time())
     }
 
@@ -71,6 +78,16 @@ impl NativeRun {
             None => Err(SimulationError::new_err("the run is already finished")),
         }
     }
+}
+
+/// The error of a step asked of a run at its end.
+fn over(sim: &formation_sim::Simulation) -> PyErr {
+    let (done, total) = sim.progress();
+    SimulationError::new_err(format!(
+        "the run is over: {done} of {total} control periods done (t = {} s); call `summary()`, \
+         or make a new `Simulation` with a longer `duration`",
+        sim.time()
+    ))
 }
 
 impl Drop for NativeRun {

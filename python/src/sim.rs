@@ -10,6 +10,7 @@ use pyo3::types::PyDict;
 
 use crate::checkout::Checkout;
 use crate::convert::{count, index};
+use crate::env_support::{CommandBox, Separation, offsets, readings};
 use crate::errors::{CommandError, SimulationError};
 use crate::native_run::NativeRun;
 use crate::run::summary_dict;
@@ -159,14 +160,29 @@ impl Simulation {
     /// Stops at the scenario's end: at most `steps_total - steps_done` periods are done, and
     /// stepping a finished simulation raises `SimulationError`. Ctrl-C raises
     /// `KeyboardInterrupt` between two periods. Returns the simulated time [s].
-    #[pyo3(signature = (n = None, *, commands = None), text_signature = "($self, n=1, *, commands=None)")]
-    fn step(&self, py: Python<'_>, n: Option<&Bound<'_, PyAny>>, commands: Option<&Bound<'_, PyAny>>) -> PyResult<f64> {
+    ///
+    /// `residuals` (same shape and units as `commands`): the on-board controllers tick as in
+    /// `step()` and the residuals are added to their commands, the sums through the same
+    /// limits; one period.
+    #[pyo3(signature = (n = None, *, commands = None, residuals = None), text_signature = "($self, n=1, *, commands=None, residuals=None)")]
+    fn step(
+        &self,
+        py: Python<'_>,
+        n: Option<&Bound<'_, PyAny>>,
+        commands: Option<&Bound<'_, PyAny>>,
+        residuals: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<f64> {
         let n = n.map(|n| count(n, "n")).transpose()?.unwrap_or(1);
         let commands = commands.map(|c| self.commands_from(c)).transpose()?;
-        if commands.is_some() && n != 1 {
-            return Err(CommandError::new_err("with `commands`, `step` advances one period (n = 1)"));
+        let residuals = residuals.map(|c| self.commands_from(c)).transpose()?;
+        if (commands.is_some() || residuals.is_some()) && n != 1 {
+            return Err(CommandError::new_err("with `commands` or `residuals`, `step` advances one period (n = 1)"));
         }
-        self.inner.with(py, |run| run.advance(n, commands.as_deref()))
+        match (commands, residuals) {
+            (Some(_), Some(_)) => Err(CommandError::new_err("give `commands` or `residuals`, not both")),
+            (None, Some(r)) => self.inner.with(py, |run| run.advance_residual(&r)),
+            (c, None) => self.inner.with(py, |run| run.advance(n, c.as_deref())),
+        }
     }
 
     /// What drone `i` observes now: a dict with `time`, `position`, `velocity`, `attitude`,
@@ -210,6 +226,52 @@ impl Simulation {
             })
             .collect::<PyResult<Vec<_>>>()?;
         d.set_item("sensed", sensed)?;
+        self.add_readings(py, i, &d)?;
+        Ok(d)
+    }
+
+    /// The box of commands the plant accepts from `step(commands=)`, as `(low, high)`, each
+    /// (N, 3) or (N, 4) in the plant's input variables: the quadrotor's rotor limits, P1's
+    /// Table 1 speed and path-angle bounds, `+-F_max` (or five weights when unbounded) on the
+    /// double integrator, and on P0's fixed-wing the level-flight lift `m g` widened by `F_max`
+    /// each way (the controller clips further, to trim + `F_max`).
+    fn command_bounds<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+        let b = self.with(py, |sim| CommandBox::of(sim.scenario()).map_err(CommandError::new_err))?;
+        let shape = [self.agents, b.width];
+        Ok((
+            PyArray1::from_vec(py, b.low).reshape(shape)?.into_any(),
+            PyArray1::from_vec(py, b.high).reshape(shape)?.into_any(),
+        ))
+    }
+
+    /// The figures an environment's reward and termination read: `safety_distance`,
+    /// `start_separation`, `command_limit` (None where the controller has none),
+    /// `body_radius` [m], `offsets` (N, 3) formation offsets [m], `has_target`, `plant`,
+    /// `controller`, `control_period` [s] and `duration` [s].
+    fn limits<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let (sep, offsets, has_target, plant, controller, period, duration) = self.with(py, |sim| {
+            let s = sim.scenario();
+            Ok((
+                Separation::of(s),
+                offsets(s),
+                s.target.is_some(),
+                s.plant.name(),
+                s.controller.name().to_string(),
+                s.simulation.control_period,
+                s.simulation.duration,
+            ))
+        })?;
+        let d = PyDict::new(py);
+        d.set_item("safety_distance", sep.safety_distance)?;
+        d.set_item("start_separation", sep.start_separation)?;
+        d.set_item("command_limit", sep.command_limit)?;
+        d.set_item("body_radius", sep.body_radius)?;
+        d.set_item("offsets", PyArray1::from_vec(py, offsets).reshape([self.agents, 3])?)?;
+        d.set_item("has_target", has_target)?;
+        d.set_item("plant", plant)?;
+        d.set_item("controller", controller)?;
+        d.set_item("control_period", period)?;
+        d.set_item("duration", duration)?;
         Ok(d)
     }
 
@@ -303,6 +365,27 @@ impl Simulation {
 }
 
 impl Simulation {
+    /// `target` (the measured target position, or None) and `obstacles` (`distance` [m] and
+    /// `normal`, within the sensing range) of drone `i`'s readings, into its observation `d`.
+    fn add_readings(&self, py: Python<'_>, i: usize, d: &Bound<'_, PyDict>) -> PyResult<()> {
+        let readings = self.with(py, |sim| Ok(readings(sim, &sim.own_state(i).position)))?;
+        let (target, obstacles) = match readings {
+            Some((t, o)) => (Some(PyArray1::from_slice(py, t.as_slice())), o),
+            None => (None, Vec::new()),
+        };
+        d.set_item("target", target)?;
+        let obstacles = obstacles
+            .iter()
+            .map(|o| {
+                let m = PyDict::new(py);
+                m.set_item("distance", o.distance)?;
+                m.set_item("normal", PyArray1::from_slice(py, o.normal.as_slice()))?;
+                Ok(m)
+            })
+            .collect::<PyResult<Vec<_>>>()?;
+        d.set_item("obstacles", obstacles)
+    }
+
     fn rows<'py>(
         &self,
         py: Python<'py>,
