@@ -132,13 +132,20 @@ class Simulation:
         duration: Optional[float] = None,
         log: Optional[_Path] = None,
     ) -> None: ...
-    def step(self, n: int = 1, *, commands: Optional[npt.ArrayLike] = None) -> float:
+    def step(self, n: int = 1, *, commands: Optional[npt.ArrayLike] = None,
+             residuals: Optional[npt.ArrayLike] = None) -> float:
         """Advances ``n`` periods with the on-board controllers, or one period with the (N, 3)
-        ``commands`` in their place, stopping at the scenario's end (so possibly fewer than
+        ``commands`` in their place, or one period with ``residuals`` added to the controllers'
+        commands (a zero residual is the native step), stopping at the scenario's end (so possibly fewer than
         ``n``; ``steps_done`` counts them); returns the simulated time [s]. Raises
         ``SimulationError`` when the run is already finished."""
     def observation(self, i: int) -> Dict[str, Any]:
-        """What drone ``i`` observes now: own state, received messages, sensed neighbours."""
+        """What drone ``i`` observes now: own state, received messages, sensed neighbours,
+        and P3's readings (``target`` or None, ``obstacles``)."""
+    def command_bounds(self) -> Tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+        """``(low, high)`` of the commands ``step(commands=)`` takes, each (N, 3) or (N, 4)."""
+    def limits(self) -> Dict[str, Any]:
+        """The controller's separation figures, formation offsets and the scenario's timing."""
     def state(self) -> npt.NDArray[np.float64]:
         """The plant's whole state vector."""
     def positions(self) -> npt.NDArray[np.float64]:
