@@ -679,7 +679,7 @@ mod tests {
         let (a, b) = (native.commands()[0].as_vec3(), residual.commands()[0].as_vec3());
         assert!(b.x > a.x, "the residual thrust adds to the controller's: {} vs {}", b.x, a.x);
         assert!(residual.step_with_residuals(&zero[1..]).is_err());
-        let force = vec![Actuation::Force(Vec3::zeros()); 10];
+        let force = vec![Actuation::Force(Vec3::new(1.0, 0.0, 0.0)); 10];
         assert!(matches!(residual.step_with_residuals(&force), Err(SimError::Commands(_))));
     }
 
