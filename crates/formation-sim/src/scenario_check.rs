@@ -28,6 +28,8 @@ pub fn validate(s: &Scenario) -> Result<(), ConfigError> {
     for (i, a) in s.agents.iter().enumerate() {
         a.validate().map_err(|e| e.within(&format!("agents[{i}]")))?;
     }
+    // before anything that builds the links or the histories
+    crate::memory_estimate::check_memory(s)?;
     let kind = controller_kind(&s.controller)?;
     check_initial_separation(s, &*kind)?;
     s.network.validate(s.agents.len(), s.simulation.duration).map_err(|e| e.within("network"))?;

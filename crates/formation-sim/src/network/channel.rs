@@ -18,13 +18,24 @@ use crate::ConfigError;
 const HISTORY_MARGIN: f64 = 3.0;
 
 /// Most history slots a sender may keep (beyond, the run would not fit in memory).
-const MAX_HISTORY_SLOTS: f64 = 1.0e7;
+pub(crate) const MAX_HISTORY_SLOTS: f64 = 1.0e7;
 
 /// From this many agents the broadcast runs across all cores.
 const PARALLEL_MIN_AGENTS: usize = 256;
 
 /// Senders (or links) per rayon task of the broadcast.
 const PER_TASK: usize = 256;
+
+/// History slots each sender needs: `history / message_period` and the margin.
+pub(crate) fn history_slots(config: &NetworkConfig) -> f64 {
+    (config.history / config.message_period).ceil() + HISTORY_MARGIN
+}
+
+/// Slots each sender's ring buffer holds for `slots` needed: a power of two (at least the
+/// 64 of one delivery bit word), so slots are masks, not divisions.
+pub(crate) fn history_capacity(slots: f64) -> usize {
+    (slots as usize).next_power_of_two().max(64)
+}
 
 /// The simulated communication network: topology, per-link delays and losses, and the
 /// bounded history from which `v_j(t - T_ij(t))` is read (P0 section 3.3).
@@ -117,7 +128,7 @@ impl Network {
                 format!("{n_agents} agents: a message names its sender in 16 bits, at most 65536 agents"),
             ));
         }
-        let slots = (config.history / config.message_period).ceil() + HISTORY_MARGIN;
+        let slots = history_slots(config);
         if slots.is_nan() || slots > MAX_HISTORY_SLOTS {
             return Err(ConfigError::new(
                 "history",
@@ -127,8 +138,7 @@ impl Network {
                 ),
             ));
         }
-        // a power of two (at least the 64 of one delivery bit word): slots are masks, not divisions
-        let capacity = (slots as usize).next_power_of_two().max(64);
+        let capacity = history_capacity(slots);
         let period = config.message_period;
         let senders = BroadcastHistory::new(capacity, period, initial);
         let mut in_offsets = vec![0usize; n_agents + 1];

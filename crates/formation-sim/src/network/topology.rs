@@ -43,6 +43,26 @@ impl TopologyConfig {
     }
 }
 
+impl TopologyConfig {
+    /// How many links [`TopologyConfig::links`] gives over `n` agents, counted without
+    /// building them (a complete graph of 20,000 drones has 4e8); an upper bound for an
+    /// invalid topology, which `links` then refuses.
+    pub fn link_count(&self, n: usize) -> usize {
+        match self {
+            Self::Directed { edges } => edges.len(),
+            Self::Adjacency { matrix } => matrix.iter().flatten().filter(|c| **c != 0.0).count(),
+            Self::Ring { bidirectional, .. } => {
+                if *bidirectional && n > 2 {
+                    2 * n
+                } else {
+                    n
+                }
+            }
+            Self::Complete { .. } => n.saturating_mul(n.saturating_sub(1)),
+        }
+    }
+}
+
 /// "agent index 12 out of range: the scenario has 10 agents"
 pub(crate) fn check_agent(path: String, index: usize, n: usize) -> Result<(), ConfigError> {
     if index < n {
