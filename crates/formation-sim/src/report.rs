@@ -66,20 +66,41 @@ pub fn render_with(log: &RunLog, summary: Option<&serde_json::Value>, scenario: 
 }
 
 /// Reads `log_path` (and `summary.json` beside it, if present) and writes the page to `out`.
-pub fn write_report(log_path: &Path, out: &Path) -> Result<(), ReportError> {
+/// Returns the warnings also shown at the top of the page: a log that ends early, a
+/// summary of another run (whose claims are then left out).
+pub fn write_report(log_path: &Path, out: &Path) -> Result<Vec<String>, ReportError> {
     let log = RunLog::read(log_path)?;
     let summary_path = log_path.with_file_name("summary.json");
-    let summary = match std::fs::read_to_string(&summary_path) {
+    let mut summary: Option<serde_json::Value> = match std::fs::read_to_string(&summary_path) {
         Ok(text) => Some(
             serde_json::from_str(&text)
                 .map_err(|e| ReportError::Summary { path: summary_path.clone(), reason: e.to_string() })?,
         ),
         Err(_) => None,
     };
+    let mut warnings = Vec::new();
+    if let Some(t) = log.ends_early_at() {
+        warnings.push(format!(
+            "the log ends early at t = {t:.3} s (the run was killed or crashed while writing it: {}); the figures stop there",
+            log.ends_early.as_deref().unwrap_or_default()
+        ));
+    }
+    let log_id = log.meta.as_ref().and_then(|m| m.run_id.as_deref());
+    let summary_id = summary.as_ref().and_then(|s| s.get("run_id")).and_then(serde_json::Value::as_str);
+    if let (Some(log_id), Some(summary_id)) = (log_id, summary_id)
+        && log_id != summary_id
+    {
+        warnings.push(format!(
+            "`{}` is of another run (run id {summary_id}) than this log (run id {log_id}): its claims are left out",
+            summary_path.display()
+        ));
+        summary = None;
+    }
     // the scenario file named in the log, when it still reads and is the same scenario
     let scenario = log.meta.as_ref().and_then(|m| Scenario::from_file(&m.source).ok().filter(|s| s.name == m.scenario));
-    let html = render_with(&log, summary.as_ref(), scenario.as_ref());
-    std::fs::write(out, html).map_err(|source| ReportError::Io { path: out.to_path_buf(), source })
+    let html = page::with_warnings(render_with(&log, summary.as_ref(), scenario.as_ref()), &warnings);
+    std::fs::write(out, html).map_err(|source| ReportError::Io { path: out.to_path_buf(), source })?;
+    Ok(warnings)
 }
 
 /// Writes the `formation compare` page to `out`: the table of `table` and the curves of the

@@ -401,6 +401,7 @@ impl Simulation {
             self.integrator.stats(),
             self.time(),
         );
+        summary.run_id = crate::run_id::run_id(&self.scenario, &self.source);
         summary.safety = crate::safety::SafetySummary::of(self.controllers.iter().filter_map(|c| c.safety()));
         Ok(self.extensions.iter().fold(summary, |s, e| e.summarise(&self.scenario, s)))
     }
@@ -478,6 +479,7 @@ impl Simulation {
                 scenario: self.scenario.name.clone(),
                 source: self.source.clone(),
                 seed: self.scenario.simulation.seed,
+                run_id: crate::run_id::run_id(&self.scenario, &self.source),
                 agent_count: self.controllers.len(),
                 safety_distance: kind.as_ref().and_then(|k| k.safety_distance()).unwrap_or(0.0),
                 controller: self.scenario.controller.name().to_string(),

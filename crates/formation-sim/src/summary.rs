@@ -16,6 +16,9 @@ pub struct Summary {
     pub scenario: String,
     /// scenario file
     pub source: String,
+    /// the run's id, the same as its log's (see [`crate::run_id`]); empty, and left out, when unknown
+    #[serde(skip_serializing_if = "String::is_empty")]
+    pub run_id: String,
     /// paper reproduced, if any
     pub paper: Option<String>,
     /// seed of the random streams
@@ -68,6 +71,7 @@ impl Summary {
         Self {
             scenario: scenario.name.clone(),
             source: source.to_string(),
+            run_id: String::new(),
             paper: scenario.paper.clone(),
             seed: scenario.simulation.seed,
             simulated_time,

@@ -23,6 +23,8 @@ pub struct RecordMeta {
     pub source: String,
     /// the run's random seed
     pub seed: u64,
+    /// the run's id, the same as its `summary.json`'s (see [`crate::run_id`])
+    pub run_id: String,
     /// number of agents; every frame has exactly this many
     pub agent_count: usize,
     /// safety distance [m], finite and non-negative, 0 when the controller has none; drawn as
@@ -65,6 +67,7 @@ impl RecordMeta {
             ("scenario", self.scenario.clone()),
             ("source", self.source.clone()),
             ("seed", self.seed.to_string()),
+            ("run_id", self.run_id.clone()),
             ("agent_count", self.agent_count.to_string()),
             ("safety_distance", self.safety_distance.to_string()),
             ("controller", self.controller.clone()),
@@ -89,6 +92,7 @@ pub(crate) fn meta_schema() -> Value {
             ("scenario", string("scenario name")),
             ("source", string("path of the scenario file")),
             ("seed", integer("random seed")),
+            ("run_id", string("the run's id, the same as its summary.json's")),
             ("agent_count", integer("number of agents")),
             ("safety_distance", safety_distance),
             ("controller", string("controller name")),
@@ -110,6 +114,7 @@ mod tests {
             scenario: "p0".into(),
             source: "scenarios/p0.toml".into(),
             seed: 7,
+            run_id: "0123456789abcdef".into(),
             agent_count: 3,
             safety_distance: 8.0,
             controller: "collision_free_formation".into(),
@@ -130,7 +135,7 @@ mod tests {
     #[test]
     fn metadata_record_holds_every_field_as_text() {
         let m = meta().metadata();
-        assert_eq!(m.len(), 9);
+        assert_eq!(m.len(), 10);
         assert_eq!(m["seed"], "7");
         assert_eq!(m["safety_distance"], "8");
         assert_eq!(m["term_names"], r#"["consensus","repulsion"]"#);

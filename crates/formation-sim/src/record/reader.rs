@@ -28,6 +28,9 @@ pub struct LogMeta {
     pub source: String,
     /// seed
     pub seed: u64,
+    /// the run's id (logs written before run ids have none)
+    #[serde(default)]
+    pub run_id: Option<String>,
     /// number of agents
     pub agent_count: usize,
     /// safety distance [m] (0 when none)
@@ -151,6 +154,9 @@ pub struct RunLog {
     pub metrics: Vec<MetricsRow>,
     /// P2: the `/payload` messages, `null`s as NaN (empty for a run without a load)
     pub payload: Vec<PayloadFrame>,
+    /// why the file ended before its end record (a run killed or crashed while writing),
+    /// `None` for a complete log; the records before the cut are read
+    pub ends_early: Option<String>,
 }
 
 fn row(v: &[Option<f64>; 3]) -> [f64; 3] {
@@ -167,10 +173,19 @@ impl RunLog {
     pub fn read(path: &Path) -> Result<Self, ReadError> {
         let fail = |reason: String| ReadError { path: path.to_path_buf(), reason };
         let bytes = std::fs::read(path).map_err(|e| fail(e.to_string()))?;
-        let stream = mcap::MessageStream::new(&bytes).map_err(|e| fail(format!("not an MCAP file: {e}")))?;
+        // a log cut short has no end magic: read it up to its last whole record
+        let stream = mcap::MessageStream::new_with_options(&bytes, mcap::read::Options::IgnoreEndMagic.into())
+            .map_err(|e| fail(format!("not an MCAP file: {e}")))?;
         let mut log = RunLog::default();
         for message in stream {
-            let message = message.map_err(|e| fail(format!("damaged MCAP file: {e}")))?;
+            let message = match message {
+                Ok(m) => m,
+                Err(e) if log.meta.is_some() => {
+                    log.ends_early = Some(e.to_string());
+                    break;
+                }
+                Err(e) => return Err(fail(format!("damaged MCAP file: {e}"))),
+            };
             let topic = message.channel.topic.as_str();
             let parse_error =
                 |e: serde_json::Error| fail(format!("a `{topic}` message is not what the recorder writes: {e}"));
@@ -202,6 +217,37 @@ impl RunLog {
         if log.times.is_empty() {
             return Err(fail("no `/swarm/state` message: nothing was recorded".into()));
         }
+        if log.ends_early.is_some() {
+            log.trim_to_whole_frames();
+        }
         Ok(log)
+    }
+
+    /// The time of the last frame, when the log ends early.
+    pub fn ends_early_at(&self) -> Option<f64> {
+        self.ends_early.as_ref().and(self.times.last().copied())
+    }
+
+    /// Drops what the cut left of the last frames: a frame's channels may lie in two chunks,
+    /// so the log ends at the last time every recorded channel reached.
+    fn trim_to_whole_frames(&mut self) {
+        let last = |t: Option<f64>| t.unwrap_or(f64::INFINITY);
+        let end = last(self.times.last().copied())
+            .min(last(self.metrics.last().map(|m| m.time)))
+            .min(last(self.payload.last().map(|p| p.time)));
+        let keep = self.times.partition_point(|&t| t <= end);
+        self.times.truncate(keep);
+        for rows in [&mut self.positions, &mut self.velocities, &mut self.attitudes, &mut self.commands] {
+            rows.truncate(keep);
+        }
+        for rows in self.terms.values_mut() {
+            rows.truncate(keep);
+        }
+        self.disturbances.truncate(keep);
+        self.estimates.truncate(keep);
+        self.efforts.truncate(keep);
+        self.saturated.truncate(keep);
+        self.metrics.retain(|m| m.time <= end);
+        self.payload.retain(|p| p.time <= end);
     }
 }

@@ -258,6 +258,7 @@ mod tests {
             scenario: "p0_three_agents".into(),
             source: "scenarios/p0.toml".into(),
             seed: 42,
+            run_id: "0123456789abcdef".into(),
             agent_count,
             safety_distance: 8.0,
             controller: "collision_free_formation".into(),

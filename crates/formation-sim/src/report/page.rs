@@ -17,6 +17,21 @@ pub fn page(title: &str, subtitle: &str, summary: Option<&Value>, figures: &[Fig
     s
 }
 
+/// `html` with each of `warnings` in a red box under its title.
+pub fn with_warnings(html: String, warnings: &[String]) -> String {
+    let Some(at) = html.find("</h1>").map(|k| k + "</h1>".len()) else { return html };
+    let boxes: String = warnings
+        .iter()
+        .map(|w| {
+            format!(
+                r#"<p class="warning" style="border: 2px solid #c62828; color: #c62828; padding: 8px; font-weight: bold">warning: {}</p>"#,
+                escape(w)
+            )
+        })
+        .collect();
+    format!("{}{boxes}{}", &html[..at], &html[at..])
+}
+
 /// The page's start: document head, style, title and subtitle.
 pub fn head(title: &str, subtitle: &str) -> String {
     let mut s = String::new();
