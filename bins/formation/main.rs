@@ -6,8 +6,11 @@ use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result, bail};
 use clap::{Parser, Subcommand};
-use formation_sim::{RunOptions, Scenario, Simulation, Summary};
+use formation_sim::{RunOptions, Scenario, SimError, Simulation, Summary};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+
+mod interrupt;
+mod out_lock;
 
 /// Distributed drone-formation control: run a paper's scenario, check its claims.
 #[derive(Parser, Debug)]
@@ -27,10 +30,10 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
         /// seed of every random stream (overrides the scenario's)
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true, value_parser = parse_seed)]
         seed: Option<u64>,
         /// simulated time in seconds (overrides the scenario's)
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         duration: Option<f64>,
         /// exit with an error when a claim fails
         #[arg(long)]
@@ -63,7 +66,7 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
         /// simulated time in seconds (overrides the scenario's)
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         duration: Option<f64>,
     },
     /// Validate a scenario without running it.
@@ -110,12 +113,14 @@ fn run_cli(cli: Cli) -> Result<ExitCode> {
         }
         Command::Report { log, out } => {
             let out = out.unwrap_or_else(|| log.with_file_name("report.html"));
-            formation_sim::report::write_report(&log, &out)?;
+            for warning in formation_sim::report::write_report(&log, &out)? {
+                eprintln!("warning: {warning}");
+            }
             println!("report: {}", out.display());
             Ok(ExitCode::SUCCESS)
         }
         Command::Check { file } => {
-            let s = Scenario::from_file(&file)?;
+            let s = load(&file, None, None)?;
             println!(
                 "ok: {} — {} agents, controller `{}`, plant `{}`, {} s at {} s, {} claims",
                 s.name,
@@ -133,13 +138,24 @@ fn run_cli(cli: Cli) -> Result<ExitCode> {
         Command::Compare { file, controllers, out, duration } => {
             let scenario = load(&file, None, duration)?;
             let out = out.unwrap_or_else(|| PathBuf::from("out").join(&scenario.name));
+            let existed = out.is_dir();
             std::fs::create_dir_all(&out)
                 .with_context(|| format!("{}: cannot create the output folder", out.display()))?;
             let logs = out.join("compare");
+            let logs_existed = logs.is_dir();
             std::fs::create_dir_all(&logs)
                 .with_context(|| format!("{}: cannot create the log folder", logs.display()))?;
             let source = file.display().to_string();
-            let table = formation_sim::comparison::run_comparison(&scenario, &controllers, &source, &logs)?;
+            let table = formation_sim::comparison::run_comparison(&scenario, &controllers, &source, &logs)
+                .inspect_err(|_| {
+                    // a refused comparison leaves no empty folder behind (remove_dir keeps a non-empty one)
+                    if !logs_existed {
+                        let _ = std::fs::remove_dir(&logs);
+                    }
+                    if !existed {
+                        let _ = std::fs::remove_dir(&out);
+                    }
+                })?;
             print!("{}", table.to_text());
             for (name, text) in table.files() {
                 let path = out.join(name);
@@ -186,6 +202,9 @@ fn parse_range(text: &str) -> Result<Vec<f64>> {
 
 fn sweep(file: &Path, delay: &str, tolerance: f64, out: Option<PathBuf>) -> Result<ExitCode> {
     let delays = parse_range(delay)?;
+    if !(tolerance.is_finite() && tolerance > 0.0) {
+        bail!("--tolerance {tolerance}: must be a finite number of metres > 0");
+    }
     let scenario = load(file, None, None)?;
     let out = out.unwrap_or_else(|| PathBuf::from("out").join(&scenario.name));
     let points = formation_sim::run_traces::delay_sweep(&scenario, &delays, tolerance)?;
@@ -206,19 +225,46 @@ fn sweep(file: &Path, delay: &str, tolerance: f64, out: Option<PathBuf>) -> Resu
     Ok(ExitCode::SUCCESS)
 }
 
-/// Loads `file`, applies the command-line overrides, validates.
+/// `--seed`: a non-negative integer (clap's own message for `-1` suggests `-- -1`, which fails too).
+fn parse_seed(text: &str) -> Result<u64, String> {
+    text.trim().parse::<u64>().map_err(|_| format!("must be a non-negative integer (0 to {}), got `{text}`", u64::MAX))
+}
+
+/// The scenario file as text; a file that is not UTF-8 is refused with the offset of its first bad byte.
+fn read_scenario(file: &Path) -> Result<String> {
+    let bytes = std::fs::read(file).with_context(|| format!("{}: cannot read the scenario", file.display()))?;
+    String::from_utf8(bytes).map_err(|e| {
+        let at = e.utf8_error().valid_up_to();
+        let line = e.as_bytes()[..at].iter().filter(|&&b| b == b'\n').count() + 1;
+        anyhow::anyhow!(
+            "{}:{line}: the scenario is not UTF-8 text: invalid byte 0x{:02x} at byte offset {at}",
+            file.display(),
+            e.as_bytes()[at]
+        )
+    })
+}
+
+/// Loads `file`, applies the command-line overrides, validates. An override that the checks
+/// refuse is reported against its option, not against the file's line it replaced.
 fn load(file: &Path, seed: Option<u64>, duration: Option<f64>) -> Result<Scenario> {
-    let text =
-        std::fs::read_to_string(file).with_context(|| format!("{}: cannot read the scenario", file.display()))?;
+    let text = read_scenario(file)?;
     let name = file.display().to_string();
     let mut s = Scenario::parse(&text, &name)?;
     if let Some(seed) = seed {
         s.simulation.seed = seed;
     }
     if let Some(d) = duration {
+        if !(d.is_finite() && d > 0.0) {
+            bail!("--duration {d}: must be a finite number of seconds > 0");
+        }
         s.simulation.duration = d;
     }
-    Ok(s.validated(&text, &name)?)
+    s.validated(&text, &name).map_err(|e| match (&e, duration) {
+        (formation_sim::ScenarioError::Invalid { key, message, .. }, Some(d)) if key == "simulation.duration" => {
+            anyhow::anyhow!("--duration {d}: {message}")
+        }
+        _ => e.into(),
+    })
 }
 
 /// The switches of `formation run`.
@@ -239,41 +285,39 @@ fn run(
     let scenario = load(file, seed, duration)?;
     let out = out.unwrap_or_else(|| PathBuf::from("out").join(&scenario.name));
     std::fs::create_dir_all(&out).with_context(|| format!("{}: cannot create the output folder", out.display()))?;
+    let _lock = out_lock::OutLock::take(&out)?;
     let log = (!no_log).then(|| out.join("run.mcap"));
     let name = scenario.name.clone();
     let mut sim = Simulation::new(scenario, &file.display().to_string(), RunOptions { log: log.clone() })?;
+    let stop = interrupt::Interrupt::install().context("cannot install the SIGINT/SIGTERM handlers")?;
 
     let started = Instant::now();
-    let bar = ProgressBar::with_draw_target(Some(sim.progress().1), ProgressDrawTarget::hidden());
-    bar.set_style(
-        ProgressStyle::with_template("{spinner} {msg} [{bar:30}] {percent:>3}% sim {pos}/{len} periods, eta {eta}")
-            .unwrap_or_else(|_| ProgressStyle::default_bar())
-            .progress_chars("=> "),
-    );
-    bar.set_message(name.clone());
-    let mut shown = false;
-    let result = sim.run(&mut |done, _| {
-        if done % 64 == 0 {
-            if !shown && started.elapsed() > Duration::from_secs(1) {
-                bar.set_draw_target(ProgressDrawTarget::stderr());
-                shown = true;
-            }
-            bar.set_position(done);
-        }
-    });
-    bar.finish_and_clear();
+    let result = run_steps(&mut sim, &name, &stop);
     let wall = started.elapsed();
-    if let Err(e) = result {
-        let partial = sim.finish()?;
-        write_summary(&out, &partial)?;
-        bail!("{e} (partial summary in {})", out.join("summary.json").display());
-    }
+    let signal = match result {
+        Ok(signal) => signal,
+        Err(e) => {
+            let partial = sim.finish()?;
+            write_summary(&out, &partial)?;
+            bail!("{e} (partial summary in {})", out.join("summary.json").display());
+        }
+    };
     let summary = sim.finish()?;
     write_summary(&out, &summary)?;
     print_report(&summary, &out, log.as_deref(), wall);
+    if let Some(s) = signal {
+        println!(
+            "interrupted at t = {:.3} s by {}: the log and the summary hold the run up to there",
+            summary.simulated_time,
+            interrupt::name(s)
+        );
+        return Ok(ExitCode::from(interrupt::exit_status(s)));
+    }
     if let (true, Some(log)) = (report, log.as_deref()) {
         let page = out.join("report.html");
-        formation_sim::report::write_report(log, &page)?;
+        for warning in formation_sim::report::write_report(log, &page)? {
+            eprintln!("warning: {warning}");
+        }
         println!("  report:  {}", page.display());
     }
     if strict && summary.claims_failed > 0 {
@@ -281,6 +325,41 @@ fn run(
         return Ok(ExitCode::from(2));
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// Steps `sim` to its end, or until `stop` receives a signal (returned), with a progress bar
+/// on stderr for runs longer than a second.
+fn run_steps(sim: &mut Simulation, name: &str, stop: &interrupt::Interrupt) -> Result<Option<i32>, SimError> {
+    let started = Instant::now();
+    let bar = ProgressBar::with_draw_target(Some(sim.progress().1), ProgressDrawTarget::hidden());
+    bar.set_style(
+        ProgressStyle::with_template("{spinner} {msg} [{bar:30}] {percent:>3}% sim {pos}/{len} periods, eta {eta}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar())
+            .progress_chars("=> "),
+    );
+    bar.set_message(name.to_string());
+    let mut shown = false;
+    let result = loop {
+        if sim.is_finished() {
+            break Ok(None);
+        }
+        if let Some(s) = stop.received() {
+            break Ok(Some(s));
+        }
+        if let Err(e) = sim.step() {
+            break Err(e);
+        }
+        let done = sim.progress().0;
+        if done % 64 == 0 {
+            if !shown && started.elapsed() > Duration::from_secs(1) {
+                bar.set_draw_target(ProgressDrawTarget::stderr());
+                shown = true;
+            }
+            bar.set_position(done);
+        }
+    };
+    bar.finish_and_clear();
+    result
 }
 
 fn write_summary(out: &Path, summary: &Summary) -> Result<()> {
@@ -301,11 +380,14 @@ fn print_report(s: &Summary, out: &Path, log: Option<&Path>, wall: Duration) {
     );
     if let Some(m) = &s.metrics.min_pairwise_distance {
         println!(
-            "  closest approach {:.3} m (agents {} and {}, t = {:.2} s)",
-            m.distance, m.pair[0], m.pair[1], m.time
+            "  closest approach {} m (agents {} and {}, t = {} s)",
+            fixed(m.distance, 3),
+            m.pair[0],
+            m.pair[1],
+            fixed(m.time, 2)
         );
     }
-    println!("  sync error mu: {:.4e} -> {:.4e} m^2/s^2", s.metrics.sync_error_initial, s.metrics.sync_error_final);
+    println!("  sync error mu: {} -> {} m^2/s^2", sci(s.metrics.sync_error_initial), sci(s.metrics.sync_error_final));
     if let Some(p) = &s.payload {
         println!(
             "  load: smallest cable tension {:.3} N, {} steps with a slack cable ({} slack stretches), load error max {:.3} m",
@@ -316,11 +398,11 @@ fn print_report(s: &Summary, out: &Path, log: Option<&Path>, wall: Duration) {
         println!("  claims:");
         for c in &s.claims {
             println!(
-                "    [{}] {}: {} = {:.6} ({} {})",
+                "    [{}] {}: {} = {} ({} {})",
                 if c.pass { "pass" } else { "FAIL" },
                 c.id,
                 serde_json::to_value(c.metric).ok().and_then(|v| v.as_str().map(str::to_string)).unwrap_or_default(),
-                c.measured,
+                fixed(c.measured, 6),
                 c.comparison,
                 c.bound
             );
@@ -330,6 +412,16 @@ fn print_report(s: &Summary, out: &Path, log: Option<&Path>, wall: Duration) {
     if let Some(log) = log {
         println!("  log:     {}", log.display());
     }
+}
+
+/// `x` with `digits` decimals, or "n/a" where `summary.json` writes `null` (NaN, infinities).
+fn fixed(x: f64, digits: usize) -> String {
+    if x.is_finite() { format!("{x:.digits$}") } else { "n/a".to_string() }
+}
+
+/// `x` in scientific notation (4 decimals), or "n/a" where `summary.json` writes `null`.
+fn sci(x: f64) -> String {
+    if x.is_finite() { format!("{x:.4e}") } else { "n/a".to_string() }
 }
 
 fn list(dir: Option<PathBuf>) -> Result<ExitCode> {
@@ -364,5 +456,21 @@ mod tests {
         assert!(parse_range("1:0:0.1").is_err());
         assert!(parse_range("0:1").is_err());
         assert!(parse_range("0:x:0.1").is_err());
+    }
+
+    #[test]
+    fn the_console_prints_na_where_the_summary_has_null() {
+        assert_eq!(fixed(1.23456, 3), "1.235");
+        assert_eq!(fixed(f64::NAN, 3), "n/a");
+        assert_eq!(fixed(f64::INFINITY, 6), "n/a");
+        assert_eq!(sci(1234.5), "1.2345e3");
+        assert_eq!(sci(f64::NAN), "n/a");
+    }
+
+    #[test]
+    fn seeds_are_non_negative_integers() {
+        assert_eq!(parse_seed("7"), Ok(7));
+        assert!(parse_seed("-1").is_err_and(|e| e.contains("non-negative integer")));
+        assert!(parse_seed("1.5").is_err());
     }
 }

@@ -33,6 +33,15 @@ pub enum ScenarioError {
     },
 }
 
+/// toml's "duplicate key" with the key it points at (its span covers the key's text).
+fn named_duplicate(text: &str, span: Option<std::ops::Range<usize>>, message: &str) -> String {
+    let key = span.and_then(|s| text.get(s)).map(str::trim).filter(|k| !k.is_empty() && !k.contains('\n'));
+    match key {
+        Some(k) if message == "duplicate key" => format!("duplicate key `{k}`: give each key once"),
+        _ => message.to_string(),
+    }
+}
+
 impl Scenario {
     /// Parses scenario `text` without the checks across sections (to apply overrides first;
     /// call [`Scenario::validated`] before running it).
@@ -45,7 +54,7 @@ impl Scenario {
                 key: e.span().and_then(|s| path_at(text, s.start)).unwrap_or_default(),
                 line: at.line,
                 column: at.column,
-                message: e.message().trim().to_string(),
+                message: named_duplicate(text, e.span(), e.message().trim()),
             }
         })
     }
