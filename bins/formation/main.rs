@@ -289,6 +289,8 @@ fn run(
     let log = (!no_log).then(|| out.join("run.mcap"));
     let name = scenario.name.clone();
     let mut sim = Simulation::new(scenario, &file.display().to_string(), RunOptions { log: log.clone() })?;
+    // the claims need only the series' folds: memory stays flat on long runs
+    sim.keep_series(false);
     let stop = interrupt::Interrupt::install().context("cannot install the SIGINT/SIGTERM handlers")?;
 
     let started = Instant::now();

@@ -2,7 +2,7 @@
 
 use serde::Serialize;
 
-use crate::metrics::RunMetrics;
+use crate::metrics::{RunMetrics, SeriesPoint};
 pub use crate::scenario::claim_config::{ClaimConfig, ClaimMetric};
 
 /// A checked claim, as the summary reports it.
@@ -82,8 +82,11 @@ impl ClaimConfig {
 pub fn measure(metric: ClaimMetric, after: f64, band: f64, m: &RunMetrics) -> f64 {
     let f = m.formation();
     let on_formation = |g: &dyn Fn(&crate::metrics::FormationMetrics) -> f64| f.map_or(f64::NAN, g);
-    let series = m.series();
-    let window = || series.iter().filter(move |p| p.time >= after);
+    let folds = m.folds();
+    let window = || m.series().iter().filter(move |p| p.time >= after);
+    let after_max = |pick: fn(&SeriesPoint) -> f64, watched: fn((f64, f64)) -> f64| {
+        folds.maxima_after(after).map_or_else(|| window().map(pick).fold(f64::NAN, f64::max), watched)
+    };
     let summary = || m.summary();
     match metric {
         // P3's metrics come from the fencing figures (`ClaimConfig::check_fencing`)
@@ -100,14 +103,14 @@ pub fn measure(metric: ClaimMetric, after: f64, band: f64, m: &RunMetrics) -> f6
         | ClaimMetric::LoadErrorMax
         | ClaimMetric::PositionMse
         | ClaimMetric::AttitudeMse => f64::NAN,
-        ClaimMetric::MinPairwiseDistance => series.iter().map(|p| p.min_distance).fold(f64::INFINITY, f64::min),
-        ClaimMetric::SyncErrorFinal => series.last().map_or(f64::NAN, |p| p.sync_error),
-        ClaimMetric::SyncErrorRatio => match (series.first(), series.last()) {
+        ClaimMetric::MinPairwiseDistance => folds.min_distance(),
+        ClaimMetric::SyncErrorFinal => folds.last().map_or(f64::NAN, |p| p.sync_error),
+        ClaimMetric::SyncErrorRatio => match (folds.first(), folds.last()) {
             (Some(a), Some(b)) if a.sync_error > 0.0 => b.sync_error / a.sync_error,
             _ => f64::NAN,
         },
-        ClaimMetric::SyncErrorMaxAfter => window().map(|p| p.sync_error).fold(f64::NAN, f64::max),
-        ClaimMetric::DisturbanceErrorMaxAfter => window().map(|p| p.disturbance_error).fold(f64::NAN, f64::max),
+        ClaimMetric::SyncErrorMaxAfter => after_max(|p| p.sync_error, |(sync, _)| sync),
+        ClaimMetric::DisturbanceErrorMaxAfter => after_max(|p| p.disturbance_error, |(_, d)| d),
         ClaimMetric::MaxVelocityErrorFinal => summary().max_velocity_error_final,
         ClaimMetric::SaturatedFractionMean => {
             let f = summary().saturated_fraction;

@@ -4,6 +4,7 @@ pub mod fencing;
 pub mod formation_error;
 pub mod payload_summary;
 pub mod run_metrics;
+pub mod series_folds;
 pub mod step_response;
 pub mod sync_error;
 pub mod tracking_indices;

@@ -85,6 +85,16 @@ pub struct Simulation {
     sampled_step: Option<u64>,
 }
 
+/// The metrics of a run of `scenario`, folding the windows its claims measure.
+fn run_metrics(scenario: &Scenario, n: usize, dt: f64) -> RunMetrics {
+    let mut m =
+        if scenario.leader.is_some() { RunMetrics::new(n, dt).with_formation() } else { RunMetrics::new(n, dt) };
+    for c in &scenario.claims {
+        m.watch_after(c.after.unwrap_or(0.0));
+    }
+    m
+}
+
 /// What drone `i` observes at the current time, owned (see [`Simulation::observation`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct AgentObservation {
@@ -130,11 +140,7 @@ impl Simulation {
             steps: settings.steps(),
             record_every: settings.record_every(),
             dt,
-            metrics: if scenario.leader.is_some() {
-                RunMetrics::new(n, dt).with_formation()
-            } else {
-                RunMetrics::new(n, dt)
-            },
+            metrics: run_metrics(&scenario, n, dt),
             sensing_range: scenario.sensing.range(),
             scenario,
             source: source.to_string(),
@@ -280,6 +286,12 @@ impl Simulation {
     /// the same results. For checks and benchmarks.
     pub fn use_parallel_step(&mut self, on: bool) {
         self.parallel = on;
+    }
+
+    /// Whether to keep the metrics' whole time series ([`RunMetrics::series`]; the default).
+    /// Off, a run's memory stays flat however long it runs; the claims are measured the same.
+    pub fn keep_series(&mut self, on: bool) {
+        self.metrics.keep_series(on);
     }
 
     /// Advances one control period.
@@ -511,7 +523,7 @@ impl Simulation {
                 }
             })
             .collect();
-        let point = self.metrics.series().last().copied();
+        let point = self.metrics.folds().last();
         let metrics = MetricsFrame {
             min_distance: self.last_closest.map_or(f64::INFINITY, |c| c.distance),
             min_pair: self.last_closest.map_or([0, 0], |c| c.pair),

@@ -40,6 +40,10 @@ pub struct RunMetrics {
     pair_min: Vec<(f64, f64)>,
     pair_buffer: Vec<f64>,
     series: Vec<SeriesPoint>,
+    /// whether `series` keeps every point (else only `folds` see them)
+    keep_series: bool,
+    /// what the claims and the summary read of the series
+    folds: super::series_folds::SeriesFolds,
     effort_sum: Vec<f64>,
     effort_sq_sum: Vec<f64>,
     saturated: Vec<u64>,
@@ -111,6 +115,8 @@ impl RunMetrics {
             pair_min: vec![(f64::INFINITY, 0.0); pairs],
             pair_buffer: Vec::with_capacity(pairs),
             series: Vec::new(),
+            keep_series: true,
+            folds: Default::default(),
             effort_sum: vec![0.0; n],
             effort_sq_sum: vec![0.0; n],
             saturated: vec![0; n],
@@ -210,12 +216,16 @@ impl RunMetrics {
             }
             worst
         };
-        self.series.push(SeriesPoint {
+        let point = SeriesPoint {
             time,
             min_distance: closest.map_or(f64::INFINITY, |c| c.distance),
             sync_error: sync_error(velocities),
             disturbance_error: worst_disturbance,
-        });
+        };
+        self.folds.push(point);
+        if self.keep_series {
+            self.series.push(point);
+        }
         self.final_velocities.clear();
         self.final_velocities.extend_from_slice(velocities);
     }
@@ -255,16 +265,32 @@ impl RunMetrics {
             .reduce(|| f64::NAN, worst_of)
     }
 
-    /// The time series kept for the claims.
+    /// The time series, one point per sample (empty when not kept: [`RunMetrics::keep_series`]).
     pub fn series(&self) -> &[SeriesPoint] {
         &self.series
+    }
+
+    /// Whether to keep every point of the series (the default; the claims need only the
+    /// folds, so a run that does not return the series holds constant memory).
+    pub fn keep_series(&mut self, on: bool) {
+        self.keep_series = on;
+    }
+
+    /// What the claims and the summary read of the series.
+    pub fn folds(&self) -> &super::series_folds::SeriesFolds {
+        &self.folds
+    }
+
+    /// Folds the maxima from `after` on too (a claim's window start) [s].
+    pub fn watch_after(&mut self, after: f64) {
+        self.folds.watch_after(after);
     }
 
     /// The summary of everything accumulated.
     pub fn summary(&self) -> RunMetricsSummary {
         let samples = self.samples.max(1) as f64;
-        let first = self.series.first().copied();
-        let last = self.series.last().copied();
+        let first = self.folds.first();
+        let last = self.folds.last();
         let pairs = if self.pair_min.is_empty() {
             Vec::new()
         } else {
@@ -284,7 +310,7 @@ impl RunMetrics {
             pair_min_distance: pairs,
             sync_error_initial: first.map_or(0.0, |p| p.sync_error),
             sync_error_final: last.map_or(0.0, |p| p.sync_error),
-            sync_error_max: self.series.iter().map(|p| p.sync_error).fold(0.0, f64::max),
+            sync_error_max: self.folds.sync_error_max(),
             max_velocity_error_final: if self.samples == 0 {
                 0.0
             } else if self.n <= 2000 {
