@@ -81,3 +81,41 @@ impl SeriesFolds {
             .map(|w| (w.sync_error_max, w.disturbance_error_max))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn folds_match_the_folds_of_the_kept_series_bit_for_bit() {
+        let points: Vec<SeriesPoint> = (0..50)
+            .map(|k| {
+                let t = k as f64 * 0.1;
+                let d = if k % 7 == 0 { f64::NAN } else { (t * 1.3).sin() + 2.0 };
+                SeriesPoint {
+                    time: t,
+                    min_distance: (t - 2.0).abs() + 1.0,
+                    sync_error: (t * 0.7).cos().abs(),
+                    disturbance_error: d,
+                }
+            })
+            .collect();
+        let mut f = SeriesFolds::default();
+        f.watch_after(2.0);
+        points.iter().for_each(|p| f.push(*p));
+        let min = points.iter().map(|p| p.min_distance).fold(f64::INFINITY, f64::min);
+        let max = points.iter().map(|p| p.sync_error).fold(0.0, f64::max);
+        let late = || points.iter().filter(|p| p.time >= 2.0);
+        let sync_late = late().map(|p| p.sync_error).fold(f64::NAN, f64::max);
+        let dist_late = late().map(|p| p.disturbance_error).fold(f64::NAN, f64::max);
+        assert_eq!(f.min_distance().to_bits(), min.to_bits());
+        assert_eq!(f.sync_error_max().to_bits(), max.to_bits());
+        assert_eq!(
+            f.maxima_after(2.0).map(|(s, d)| (s.to_bits(), d.to_bits())),
+            Some((sync_late.to_bits(), dist_late.to_bits()))
+        );
+        assert_eq!(f.first(), points.first().copied());
+        assert_eq!(f.last(), points.last().copied());
+        assert_eq!(f.maxima_after(1.0), None);
+    }
+}
