@@ -352,7 +352,7 @@ fn run_steps(sim: &mut Simulation, name: &str, stop: &interrupt::Interrupt) -> R
             break Err(e);
         }
         let done = sim.progress().0;
-        if done % 64 == 0 {
+        if done.is_multiple_of(64) {
             if !shown && started.elapsed() > Duration::from_secs(1) {
                 bar.set_draw_target(ProgressDrawTarget::stderr());
                 shown = true;
