@@ -98,6 +98,16 @@ fn status_of_error(error: &SimError, time: f64) -> RunStatus {
     }
 }
 
+/// The metrics of a run of `scenario`, folding the windows its claims measure.
+fn run_metrics(scenario: &Scenario, n: usize, dt: f64) -> RunMetrics {
+    let mut m =
+        if scenario.leader.is_some() { RunMetrics::new(n, dt).with_formation() } else { RunMetrics::new(n, dt) };
+    for c in &scenario.claims {
+        m.watch_after(c.after.unwrap_or(0.0));
+    }
+    m
+}
+
 /// What drone `i` observes at the current time, owned (see [`Simulation::observation`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct AgentObservation {
@@ -163,11 +173,7 @@ impl Simulation {
             steps: settings.steps(),
             record_every: settings.record_every(),
             dt,
-            metrics: if scenario.leader.is_some() {
-                RunMetrics::new(n, dt).with_formation()
-            } else {
-                RunMetrics::new(n, dt)
-            },
+            metrics: run_metrics(&scenario, n, dt),
             sensing_range: scenario.sensing.range(),
             scenario,
             source: source.to_string(),
@@ -314,6 +320,12 @@ impl Simulation {
     /// the same results. For checks and benchmarks.
     pub fn use_parallel_step(&mut self, on: bool) {
         self.parallel = on;
+    }
+
+    /// Whether to keep the metrics' whole time series ([`RunMetrics::series`]; the default).
+    /// Off, a run's memory stays flat however long it runs; the claims are measured the same.
+    pub fn keep_series(&mut self, on: bool) {
+        self.metrics.keep_series(on);
     }
 
     /// Advances one control period.
@@ -494,6 +506,7 @@ impl Simulation {
             self.integrator.stats(),
             self.time(),
         );
+        summary.run_id = crate::run_id::run_id(&self.scenario, &self.source);
         summary.safety = crate::safety::SafetySummary::of(self.controllers.iter().filter_map(|c| c.safety()));
         let status = self.status();
         Ok(self.extensions.iter().fold(summary, |s, e| e.summarise(&self.scenario, s)).with_status(status))
@@ -572,6 +585,7 @@ impl Simulation {
                 scenario: self.scenario.name.clone(),
                 source: self.source.clone(),
                 seed: self.scenario.simulation.seed,
+                run_id: crate::run_id::run_id(&self.scenario, &self.source),
                 agent_count: self.controllers.len(),
                 safety_distance: kind.as_ref().and_then(|k| k.safety_distance()).unwrap_or(0.0),
                 controller: self.scenario.controller.name().to_string(),
@@ -603,7 +617,7 @@ impl Simulation {
                 }
             })
             .collect();
-        let point = self.metrics.series().last().copied();
+        let point = self.metrics.folds().last();
         let metrics = MetricsFrame {
             min_distance: self.last_closest.map_or(f64::INFINITY, |c| c.distance),
             min_pair: self.last_closest.map_or([0, 0], |c| c.pair),
