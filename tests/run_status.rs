@@ -25,8 +25,9 @@ fn p0_for(duration: f64) -> Scenario {
 
 #[test]
 fn a_diverged_run_says_so_and_passes_no_claim() {
+    // drone 0 starts at the plant's min_speed (accepted) and stalls in the first period
     let mut s = p0_for(5.0);
-    s.agents[0].speed = Some(1e308);
+    s.agents[0].speed = Some(20.0);
     let summary = run_to_stop(s);
     assert_eq!(summary.status.state, RunState::Diverged);
     assert!((summary.status.time - summary.simulated_time).abs() < 1e-12);
@@ -166,7 +167,7 @@ fn strict_exits_3_on_a_regression_and_0_when_every_failure_is_expected() {
 
     // a diverged run is a failed run (1), and says so first
     let diverging = dir.join("diverging.toml");
-    std::fs::write(&diverging, shipped_p0_text().replacen("speed = 60.0", "speed = 1e308", 1)).expect("write");
+    std::fs::write(&diverging, shipped_p0_text().replacen("speed = 60.0", "speed = 20.0", 1)).expect("write");
     let failed = run(&diverging);
     assert_eq!(failed.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&failed.stdout).starts_with("status: diverged at t = 0.010 s: agent 0:"));
