@@ -14,8 +14,8 @@ import pytest
 
 from conftest import P0
 
-#: a run far longer than any test waits for (1e8 control periods of P0)
-ENDLESS = 1e6
+#: a run far longer than any test waits for (3e7 control periods of P0), inside the memory budget `check` enforces
+ENDLESS = 3e5
 
 #: Ctrl-C must end a native call within this [s] (signals are checked every 50 ms)
 INTERRUPT_WITHIN = 2.0
