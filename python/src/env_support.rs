@@ -3,14 +3,6 @@
 //! separation figures, and the target and obstacle readings a drone senses.
 
 use formation_core::{ObstacleReading, Vec3};
-use formation_sim::scenario::{ControllerConfig, PlantConfig};
-
-/// Half-width of the force box per unit of weight where neither the controller nor the
-/// plant bounds the force (P3's double integrator: "no input bound") [-]: 5 g.
-const UNBOUNDED_FORCE_PER_WEIGHT: f64 = 5.0;
-
-/// Standard gravity for that weight where the plant has no gravity of its own [m/s^2].
-const STANDARD_GRAVITY: f64 = 9.81;
 
 /// Per drone, the lowest and highest command of each input variable, row by row
 /// (`width` numbers a row), or why the plant takes no commands from outside.
@@ -24,38 +16,17 @@ pub struct CommandBox {
 }
 
 impl CommandBox {
-    /// The box of one scenario's plant: the quadrotor's rotor limits (`T in [0, T_max]`, roll
-    /// and pitch torques within `arm T_max / 2`, yaw within its limit); P1's Table 1 speed and
-    /// path-angle bounds with any heading in `[-pi, pi]`; on P0's fixed-wing the level-flight
-    /// lift `m g` widened by the controller's `F_max` each way on every axis (the controller
-    /// then clips to trim + `F_max`); on the double integrator `+-F_max`, or
-    /// [`UNBOUNDED_FORCE_PER_WEIGHT`] weights when nothing bounds the force.
+    /// The box of one scenario's plant, every drone's row as its plant kind gives it
+    /// (`PlantKind::command_box`, given the controller's force bound).
     pub fn of(scenario: &formation_sim::Scenario) -> Result<Self, String> {
         let limit = formation_sim::kinds::controller_kind(&scenario.controller).ok().and_then(|k| k.command_limit());
+        let plant = formation_sim::kinds::plant_kind(&scenario.plant);
         let mut b = Self { width: 3, low: Vec::new(), high: Vec::new() };
         for a in &scenario.agents {
-            let (low, high): (Vec<f64>, Vec<f64>) = match &scenario.plant {
-                PlantConfig::Quadrotor(q) => {
-                    b.width = 4;
-                    let t = q.max_thrust(a.mass);
-                    let rp = q.arm_length * t / 2.0;
-                    (vec![0.0, -rp, -rp, -q.max_yaw_torque], vec![t, rp, rp, q.max_yaw_torque])
-                }
-                PlantConfig::KinematicFixedWing(k) => (
-                    vec![k.min_speed, -std::f64::consts::PI, k.min_path_angle],
-                    vec![k.max_speed, std::f64::consts::PI, k.max_path_angle],
-                ),
-                PlantConfig::FixedWingPointMass(p) => {
-                    let weight = a.mass * p.gravity;
-                    let half = weight + limit.unwrap_or(weight);
-                    (vec![-half, -half, weight - half], vec![half, half, weight + half])
-                }
-                PlantConfig::DoubleIntegrator(_) => {
-                    let half = limit.unwrap_or(UNBOUNDED_FORCE_PER_WEIGHT * a.mass * STANDARD_GRAVITY);
-                    (vec![-half; 3], vec![half; 3])
-                }
-                other => return Err(format!("Python commands are not supported on the `{}` plant yet", other.name())),
+            let Some((low, high)) = plant.command_box(a, limit) else {
+                return Err(format!("Python commands are not supported on the `{}` plant yet", scenario.plant.name()));
             };
+            b.width = low.len();
             b.low.extend(low);
             b.high.extend(high);
         }
@@ -101,10 +72,8 @@ pub fn offsets(scenario: &formation_sim::Scenario) -> Vec<f64> {
 pub fn readings(sim: &formation_sim::Simulation, p: &Vec3<f64>) -> Option<(Vec3<f64>, Vec<ObstacleReading<f64>>)> {
     let scene = sim.fencing()?;
     let s = sim.scenario();
-    let range = match &s.controller {
-        ControllerConfig::TargetFencing(c) => c.sensing_range,
-        _ => s.sensing.range(),
-    };
+    let kind_range = formation_sim::kinds::controller_kind(&s.controller).ok().and_then(|k| k.sensing_range());
+    let range = kind_range.unwrap_or(s.sensing.range());
     let mut obstacles = Vec::new();
     scene.obstacles().sense(p, range, &mut obstacles);
     Some((scene.target().at(sim.time()).position, obstacles))

@@ -5,10 +5,12 @@
 pub mod build;
 pub mod cascade_pid;
 pub mod collision_free_formation;
+pub mod command_box;
 pub mod consensus_formation;
 pub mod controller_kind;
 pub mod delay_synchronization;
 pub mod dmpc;
+pub mod figure_set;
 pub mod improved_smc;
 pub mod kinematic_law;
 pub mod law_kind;
@@ -25,6 +27,7 @@ pub mod world_extensions;
 
 pub use build::{agent_context, build_agent_controllers, build_controller, safety_settings};
 pub use controller_kind::{AgentContext, ControllerKind, FilterPoint};
+pub use figure_set::FigureSet;
 pub use plant_kind::{CompareTable, PlantKind};
 pub use plants::{build_plant, plant_kind};
 pub use quadrotor_law::DELAY_CAPACITY;

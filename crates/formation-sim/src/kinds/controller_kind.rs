@@ -3,6 +3,7 @@
 
 use formation_core::formation::load_trajectory::LoadTrajectoryParams;
 
+use super::figure_set::FigureSet;
 use crate::ConfigError;
 use crate::agent::AgentController;
 use crate::safety::FilteredController;
@@ -110,6 +111,11 @@ pub trait ControllerKind: Send + Sync {
     /// The load trajectory the controller carries a slung load along, if it carries one.
     fn load_reference(&self) -> Option<LoadTrajectoryParams<f64>> {
         None
+    }
+
+    /// The paper figures `formation report` draws for this kind's runs.
+    fn figures(&self) -> FigureSet {
+        FigureSet::None
     }
 
     /// The kind's checks against the other sections of `s` (what it needs of them), errors

@@ -79,6 +79,10 @@ macro_rules! kinematic_kind {
             fn filter_point(&self) -> $crate::kinds::FilterPoint {
                 $crate::kinds::FilterPoint::KinematicAcceleration
             }
+
+            fn figures(&self) -> $crate::kinds::FigureSet {
+                $crate::kinds::FigureSet::KinematicFormation
+            }
         });
     };
 }

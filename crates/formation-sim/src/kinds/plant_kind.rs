@@ -1,5 +1,8 @@
 //! A plant kind: how one `[plant.<name>]` section becomes the simulated vehicles of every drone.
 
+use formation_core::model::KinematicLimits;
+
+use super::command_box::CommandBounds;
 use crate::ConfigError;
 use crate::plant::AnyPlant;
 use crate::scenario::{AgentConfig, Scenario};
@@ -37,6 +40,17 @@ pub trait PlantKind {
 
     /// The length of the cables of a slung load, where the plant carries one [m].
     fn cable_length(&self) -> Option<f64> {
+        None
+    }
+
+    /// The speed, path-angle and turn-rate limits of a kinematic plant (P1's Table 1).
+    fn kinematic_limits(&self) -> Option<KinematicLimits<f64>> {
+        None
+    }
+
+    /// Drone `agent`'s box of commands from outside the simulator, given the controller's
+    /// force bound; `None` when the plant takes no command from outside.
+    fn command_box(&self, _agent: &AgentConfig, _force_limit: Option<f64>) -> Option<CommandBounds> {
         None
     }
 

@@ -4,6 +4,7 @@
 
 use formation_core::model::KinematicLimits;
 
+use super::command_box::{self, CommandBounds};
 use super::plant_checks;
 use super::plant_kind::{CompareTable, PlantKind};
 use crate::ConfigError;
@@ -50,6 +51,10 @@ impl PlantKind for FixedWingConfig {
         ))
     }
 
+    fn command_box(&self, agent: &AgentConfig, force_limit: Option<f64>) -> Option<CommandBounds> {
+        Some(command_box::fixed_wing(self, agent, force_limit))
+    }
+
     fn check(&self, s: &Scenario) -> Result<(), ConfigError> {
         plant_checks::fixed_wing(self, s)
     }
@@ -70,6 +75,10 @@ impl PlantKind for DoubleIntegratorConfig {
         ))
     }
 
+    fn command_box(&self, agent: &AgentConfig, force_limit: Option<f64>) -> Option<CommandBounds> {
+        Some(command_box::double_integrator(self, agent, force_limit))
+    }
+
     fn check(&self, s: &Scenario) -> Result<(), ConfigError> {
         plant_checks::double_integrator(self, s)
     }
@@ -78,6 +87,10 @@ impl PlantKind for DoubleIntegratorConfig {
 impl PlantKind for QuadrotorConfig {
     fn build(&self, agents: &[AgentConfig]) -> AnyPlant {
         AnyPlant::Quadrotor(Swarm::new(agents.iter().map(|a| self.quadrotor(a)).collect()))
+    }
+
+    fn command_box(&self, agent: &AgentConfig, _force_limit: Option<f64>) -> Option<CommandBounds> {
+        Some(command_box::quadrotor(self, agent))
     }
 
     fn check(&self, s: &Scenario) -> Result<(), ConfigError> {
@@ -97,6 +110,14 @@ impl PlantKind for KinematicLimits<f64> {
                 })
                 .collect(),
         ))
+    }
+
+    fn kinematic_limits(&self) -> Option<KinematicLimits<f64>> {
+        Some(*self)
+    }
+
+    fn command_box(&self, _agent: &AgentConfig, _force_limit: Option<f64>) -> Option<CommandBounds> {
+        Some(command_box::kinematic(self))
     }
 
     fn check(&self, s: &Scenario) -> Result<(), ConfigError> {

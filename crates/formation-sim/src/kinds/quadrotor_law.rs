@@ -88,6 +88,10 @@ macro_rules! quadrotor_kind {
                     attitude_rate: gain[0].min(gain[1]),
                 }
             }
+
+            fn figures(&self) -> $crate::kinds::FigureSet {
+                $crate::kinds::FigureSet::SetpointTracking
+            }
         });
     };
 }

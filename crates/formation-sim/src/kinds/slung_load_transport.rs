@@ -4,6 +4,7 @@
 use formation_core::formation::load_trajectory::LoadTrajectoryParams;
 
 use super::controller_kind::{AgentContext, ControllerKind, FilterPoint};
+use super::figure_set::FigureSet;
 use crate::ConfigError;
 use crate::agent::AgentController;
 use crate::safety::FilteredQuadrotor;
@@ -13,6 +14,10 @@ use crate::scenario::slung_load_control_config::SlungLoadTransportConfig;
 impl ControllerKind for SlungLoadTransportConfig {
     fn name(&self) -> &str {
         "slung_load_transport"
+    }
+
+    fn figures(&self) -> FigureSet {
+        FigureSet::SlungLoad
     }
 
     fn build(&self, ctx: &AgentContext<'_>) -> Result<Box<dyn AgentController>, ConfigError> {

@@ -2,6 +2,7 @@
 //! (`[controller.target_fencing]`, eq. (22)).
 
 use super::controller_kind::{AgentContext, ControllerKind};
+use super::figure_set::FigureSet;
 use crate::ConfigError;
 use crate::agent::AgentController;
 use crate::scenario::{Scenario, TargetFencingConfig};
@@ -9,6 +10,10 @@ use crate::scenario::{Scenario, TargetFencingConfig};
 impl ControllerKind for TargetFencingConfig {
     fn name(&self) -> &str {
         "target_fencing"
+    }
+
+    fn figures(&self) -> FigureSet {
+        FigureSet::TargetFencing
     }
 
     fn build(&self, ctx: &AgentContext<'_>) -> Result<Box<dyn AgentController>, ConfigError> {

@@ -3,8 +3,9 @@
 
 use super::figures::{Figure, per_agent_lines};
 use super::svg_chart::{Chart, Reference, Series};
+use crate::kinds::plant_kind;
 use crate::record::RunLog;
-use crate::scenario::{PlantConfig, Scenario};
+use crate::scenario::Scenario;
 
 fn norm(v: [f64; 3]) -> f64 {
     (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
@@ -18,10 +19,7 @@ fn term_value<'a>(log: &'a RunLog, name: &str, f: impl Fn([f64; 3]) -> f64 + 'a)
 
 /// Every P1 figure the log has the data for.
 pub fn figures(log: &RunLog, scenario: Option<&Scenario>) -> Vec<Figure> {
-    let limits = scenario.and_then(|s| match &s.plant {
-        PlantConfig::KinematicFixedWing(l) => Some(*l),
-        _ => None,
-    });
+    let limits = scenario.and_then(|s| plant_kind(&s.plant).kinematic_limits());
     let n = log.agent_count();
     let mut out = Vec::new();
     if log.terms.contains_key("position_error") {

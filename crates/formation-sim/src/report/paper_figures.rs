@@ -1,50 +1,60 @@
-//! The hook that picks a paper's own figures for a run: one line per paper, chosen by the
-//! run's controller. A new paper adds a module of its figures, named for what they draw, and
-//! appends one line to [`PAPERS`].
+//! The hook that picks a paper's own figures for a run: the run's controller kind names its
+//! [`FigureSet`], and [`figures_of`] is the one table from a set to its figures. A new paper
+//! adds a module of its figures, named for what they draw, a set, and one line here.
 
 use super::figures::Figure;
 use super::{kinematic_formation_figures, setpoint_tracking_figures, slung_load_figures, target_fencing_figures};
+use crate::kinds::{FigureSet, controller_kind};
 use crate::record::RunLog;
 use crate::scenario::Scenario;
 
-/// The figures of one paper, from the log and (when it could be read) the run's scenario.
-pub type PaperFigures = fn(&RunLog, Option<&Scenario>) -> Vec<Figure>;
+/// The figures of `set` from the log and the run's scenario.
+fn figures_of(set: FigureSet, log: &RunLog, scenario: &Scenario) -> Vec<Figure> {
+    match set {
+        FigureSet::None => Vec::new(),
+        FigureSet::KinematicFormation => kinematic_formation_figures::figures(log, Some(scenario)),
+        FigureSet::SetpointTracking => setpoint_tracking_figures::figures(log, Some(scenario)),
+        FigureSet::SlungLoad => slung_load_figures::figures(log),
+        FigureSet::TargetFencing => target_fencing_figures::figures(log, Some(scenario)),
+    }
+}
 
-/// Controller names (as in `[controller.<name>]`) and the figures of their paper.
-/// Append new papers at the end.
-pub const PAPERS: &[(&[&str], PaperFigures)] = &[
-    (&["pbsmc", "consensus_formation", "improved_smc", "dmpc"], kinematic_formation_figures::figures),
-    (&["cascade_pid", "delay_synchronization"], setpoint_tracking_figures::figures),
-    (&["slung_load_transport"], |log, _| slung_load_figures::figures(log)),
-    (&["target_fencing"], target_fencing_figures::figures),
-];
-
-/// The paper figures of the run recorded in `log` (none when its controller is of no listed paper).
+/// The paper figures of the run recorded in `log`, chosen by the kind of `scenario`'s
+/// controller (none without the scenario, or for a kind not registered in this process).
 pub fn paper_figures(log: &RunLog, scenario: Option<&Scenario>) -> Vec<Figure> {
-    let Some(controller) = log.meta.as_ref().map(|m| m.controller.as_str()) else { return Vec::new() };
-    PAPERS
-        .iter()
-        .filter(|(names, _)| names.contains(&controller))
-        .flat_map(|(_, figures)| figures(log, scenario))
-        .collect()
+    let Some(s) = scenario else { return Vec::new() };
+    match controller_kind(&s.controller) {
+        Ok(kind) => figures_of(kind.figures(), log, s),
+        Err(_) => Vec::new(),
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
+    fn shipped(name: &str) -> Scenario {
+        let path = format!("{}/../../scenarios/{name}.toml", env!("CARGO_MANIFEST_DIR"));
+        Scenario::from_file(&path).expect("a shipped scenario loads")
+    }
+
     #[test]
-    fn a_controller_belongs_to_at_most_one_paper() {
-        for (k, (names, _)) in PAPERS.iter().enumerate() {
-            for name in *names {
-                let owners = PAPERS.iter().filter(|(n, _)| n.contains(name)).count();
-                assert_eq!(owners, 1, "controller `{name}` (entry {k}) is listed for {owners} papers");
-            }
+    fn each_paper_kind_names_its_figure_set() {
+        let cases = [
+            ("p0_collision_free_formation", FigureSet::None),
+            ("p1_pbsmc_formation", FigureSet::KinematicFormation),
+            ("p2_slung_load_transport", FigureSet::SlungLoad),
+            ("p3_fencing_manoeuvring_target", FigureSet::TargetFencing),
+            ("p4_delay_synchronization", FigureSet::SetpointTracking),
+        ];
+        for (name, set) in cases {
+            let s = shipped(name);
+            assert_eq!(controller_kind(&s.controller).expect("shipped kind").figures(), set, "{name}");
         }
     }
 
     #[test]
-    fn a_log_without_metadata_gets_no_paper_figures() {
+    fn a_log_without_its_scenario_gets_no_paper_figures() {
         assert!(paper_figures(&RunLog::default(), None).is_empty());
     }
 }

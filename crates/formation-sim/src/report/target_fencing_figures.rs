@@ -6,9 +6,10 @@
 
 use super::figures::{Figure, per_agent_lines};
 use super::svg_chart::{Chart, Reference, Series};
+use crate::kinds::{controller_kind, plant_kind};
 use crate::metrics::fencing_error;
 use crate::record::RunLog;
-use crate::scenario::{ControllerConfig, PlantConfig, Scenario};
+use crate::scenario::Scenario;
 use crate::world::{Obstacles, TargetConfig};
 use formation_core::Vec3;
 
@@ -154,13 +155,14 @@ fn pair_distances(log: &RunLog, scenario: Option<&Scenario>) -> Figure {
             c += 1;
         }
     }
-    match scenario.map(|s| &s.controller) {
-        Some(ControllerConfig::TargetFencing(p)) => {
-            let (lo, hi) = (2.0 * p.body_radius, p.sensing_range);
+    let kind = scenario.map(|s| controller_kind(&s.controller));
+    match kind.as_ref().map(|k| k.as_ref().map(|k| (k.body_radius(), k.sensing_range()))) {
+        Some(Ok((body, Some(range)))) => {
+            let (lo, hi) = (2.0 * body, range);
             chart.references.push(Reference { y: lo, label: format!("2 r_in {lo} m") });
             chart.references.push(Reference { y: hi, label: format!("mu {hi} m") });
         }
-        Some(_) => chart.note = "bounds not drawn: the scenario's controller is not target_fencing".into(),
+        Some(_) => chart.note = "bounds not drawn: the scenario's controller sets no sensing range".into(),
         None => chart.note = format!("bounds not drawn: {NO_SCENARIO}"),
     }
     Figure { id: "p3-pair-distances", chart }
@@ -231,6 +233,15 @@ fn kinematic(
     Figure { id, chart }
 }
 
+/// The scale an angle is rounded at on its way from the plant's radians back to the degrees
+/// it was written in (`-30.0` stays `-30`, not `-29.999999999999996`).
+const DISPLAY_SCALE: f64 = 1e9;
+
+/// `rad` in degrees, rounded to [`DISPLAY_SCALE`] for a bound's label.
+fn degrees_for_display(rad: f64) -> f64 {
+    (rad.to_degrees() * DISPLAY_SCALE).round() / DISPLAY_SCALE
+}
+
 fn speed(v: [f64; 3]) -> f64 {
     norm(v)
 }
@@ -254,12 +265,9 @@ fn inputs(log: &RunLog, scenario: Option<&Scenario>) -> Vec<Figure> {
         ("p3-load-factor", "P3: load factor n against its bounds", "n [-]", |x| x),
         ("p3-bank", "P3: bank angle phi against its bound", "phi [deg]", f64::to_degrees),
     ];
-    let bounds = scenario.and_then(|s| match &s.plant {
-        PlantConfig::FixedWingLoadFactor(c) => {
-            Some([c.thrust, c.load_factor, [-c.bank_deg.to_radians(), c.bank_deg.to_radians()]])
-        }
-        _ => None,
-    });
+    let bounds = scenario
+        .and_then(|s| plant_kind(&s.plant).input_bounds())
+        .map(|(thrust, load_factor, bank)| [thrust, load_factor, [-bank, bank]]);
     let names = ["T", "n", "phi"];
     specs
         .iter()
@@ -289,6 +297,9 @@ fn inputs(log: &RunLog, scenario: Option<&Scenario>) -> Vec<Figure> {
         .collect()
 }
 
+/// A plant's speed and path-angle envelope `([V_min, V_max], [gamma_min, gamma_max])`.
+type Envelope = ([f64; 2], [f64; 2]);
+
 /// Every P3 figure of a run.
 pub fn figures(log: &RunLog, scenario: Option<&Scenario>) -> Vec<Figure> {
     if log.agent_count() == 0 {
@@ -300,12 +311,9 @@ pub fn figures(log: &RunLog, scenario: Option<&Scenario>) -> Vec<Figure> {
         (Some(_), None) => "the scenario has no [target]",
         (Some(_), Some(_)) => "",
     };
-    let wing = scenario.and_then(|s| match &s.plant {
-        PlantConfig::FixedWingLoadFactor(c) => Some(c),
-        _ => None,
-    });
-    let bound = |b: fn(&crate::scenario::FixedWingLoadFactorConfig) -> [f64; 2], name| match (scenario, wing) {
-        (_, Some(c)) => Ok((b(c), name)),
+    let envelope = scenario.and_then(|s| plant_kind(&s.plant).speed_envelope());
+    let bound = |b: fn(Envelope) -> [f64; 2], name| match (scenario, envelope) {
+        (_, Some(e)) => Ok((b(e), name)),
         (None, _) => Err(NO_SCENARIO.to_string()),
         (Some(s), None) => Err(format!("the plant `{}` has no such bound", s.plant.name())),
     };
@@ -323,7 +331,7 @@ pub fn figures(log: &RunLog, scenario: Option<&Scenario>) -> Vec<Figure> {
             speed,
             target,
             why,
-            bound(|c| c.speed, "V"),
+            bound(|(speed, _)| speed, "V"),
         ),
         kinematic(
             log,
@@ -343,7 +351,7 @@ pub fn figures(log: &RunLog, scenario: Option<&Scenario>) -> Vec<Figure> {
             path_angle_deg,
             target,
             why,
-            bound(|c| c.path_angle_deg, "gamma"),
+            bound(|(_, gamma)| gamma.map(degrees_for_display), "gamma"),
         ),
     ];
     out.extend(inputs(log, scenario));

@@ -1,0 +1,18 @@
+//! Which paper figures `formation report` draws for a controller kind's runs.
+
+/// A set of paper figures, named for what they draw; the report holds the one table from a
+/// set to its figures, and each kind names its set (a user's kind may reuse one).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum FigureSet {
+    /// no paper figures beyond the generic ones
+    #[default]
+    None,
+    /// P1's formation errors, sliding variables and kinematic commands against their limits
+    KinematicFormation,
+    /// P4's position tracking of the setpoints and its synchronisation
+    SetpointTracking,
+    /// P2's load tracking, cable tensions and the drones' envelopes
+    SlungLoad,
+    /// P3's fencing of the target, distances against 2 r_in and mu, and the inputs T, n, phi
+    TargetFencing,
+}
