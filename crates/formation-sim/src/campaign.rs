@@ -9,7 +9,7 @@
 
 pub mod axis;
 pub mod csv_rows;
-pub mod key_path;
+pub use crate::scenario::key_path;
 pub mod perturbation;
 pub mod plan;
 pub mod run_row;

@@ -12,7 +12,7 @@ pub enum SimError {
     Scenario(#[from] ScenarioError),
     /// a configuration value is refused
     #[error("invalid scenario: {0}")]
-    Config(#[from] ConfigError),
+    Config(ConfigError),
     /// a drone's state left the model's envelope or stopped being finite
     #[error("the run diverged at t = {time:.3} s: agent {agent}: {reason}")]
     Diverged {
@@ -37,4 +37,12 @@ pub enum SimError {
     /// the log could not be written
     #[error(transparent)]
     Record(#[from] RecordError),
+}
+
+/// The message already says all of the configuration error, so it is not also the error's
+/// `source` (a printed chain would repeat it).
+impl From<ConfigError> for SimError {
+    fn from(e: ConfigError) -> Self {
+        SimError::Config(e)
+    }
 }

@@ -22,6 +22,7 @@ pub mod fixed_wing_load_factor_config;
 #[path = "../../../tests/common/grid_swarm.rs"]
 pub(crate) mod grid_swarm;
 pub mod integrator_kind;
+pub mod key_path;
 pub mod leader;
 pub mod load;
 pub mod locate;

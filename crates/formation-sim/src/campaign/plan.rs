@@ -19,9 +19,9 @@ use serde::Deserialize;
 use toml::Value;
 
 use super::axis::{Axis, show};
-use super::key_path;
 use super::perturbation::Perturbation;
 use crate::scenario::Scenario;
+use crate::scenario::key_path;
 
 /// The most runs one campaign may hold.
 pub const MAX_RUNS: usize = 1_000_000;

@@ -4,7 +4,7 @@
 use serde::Serialize;
 
 use super::tracking::record_tracking;
-use crate::scenario::{ControllerConfig, Scenario};
+use crate::scenario::{Scenario, key_path};
 use crate::{ConfigError, SimError};
 
 /// One delay of a sweep.
@@ -28,18 +28,7 @@ pub fn delay_sweep(base: &Scenario, delays: &[f64], tolerance: f64) -> Result<Ve
     delays
         .iter()
         .map(|&delay| {
-            let mut s = base.clone();
-            match &mut s.controller {
-                ControllerConfig::CascadePid(c) => c.position_delay = delay,
-                ControllerConfig::DelaySynchronization(c) => c.position_delay = delay,
-                other => {
-                    return Err(SimError::Config(ConfigError::new(
-                        "controller",
-                        format!("`{}` has no loop delay to sweep", other.name()),
-                    )));
-                }
-            }
-            let s = s.validated("", "<sweep>")?;
+            let s = with_loop_delay(base, delay)?;
             let duration = s.simulation.duration;
             let trace = record_tracking(s)?;
             let late_error = trace
@@ -61,6 +50,26 @@ pub fn delay_sweep(base: &Scenario, delays: &[f64], tolerance: f64) -> Result<Ve
         })
         .collect()
 }
+
+/// `base` with its controller's `position_delay` set to `delay` [s] through the key path
+/// `controller.<name>.position_delay`, so any kind whose section has the key (shipped or
+/// registered) is swept; validated like a scenario file.
+fn with_loop_delay(base: &Scenario, delay: f64) -> Result<Scenario, SimError> {
+    let name = base.controller.name();
+    let text_error = |e: String| SimError::Config(ConfigError::new("controller", e));
+    let mut doc: toml::Value = toml::from_str(&base.to_toml()).map_err(|e| text_error(e.to_string()))?;
+    let has_delay = doc.get("controller").and_then(|c| c.get(name)).and_then(|t| t.get(LOOP_DELAY_KEY)).is_some();
+    if !has_delay {
+        return Err(text_error(format!("`{name}` has no loop delay to sweep")));
+    }
+    let path = format!("controller.{name}.{LOOP_DELAY_KEY}");
+    key_path::set(&mut doc, &path, &toml::Value::Float(delay)).map_err(text_error)?;
+    let text = toml::to_string(&doc).map_err(|e| text_error(e.to_string()))?;
+    Ok(Scenario::from_toml(&text, "<sweep>")?)
+}
+
+/// The key of a section's position-loop delay `tau_p`.
+const LOOP_DELAY_KEY: &str = "position_delay";
 
 /// The smallest swept delay at which the run is not stable, if any.
 pub fn first_unstable(points: &[SweepPoint]) -> Option<f64> {

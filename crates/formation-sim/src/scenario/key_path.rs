@@ -1,6 +1,6 @@
 //! Key paths into a scenario document, as its errors print them (`network.delay.value`,
 //! `agents[2].mass`, `controller.collision_free_formation.max_force`), plus `agents[*].KEY`
-//! for every element of an array: a campaign sets the value found there.
+//! for every element of an array: a campaign or a sweep sets the value found there.
 
 use toml::Value;
 
