@@ -223,3 +223,19 @@ fn a_file_that_is_not_utf8_is_refused_with_the_offset_of_its_bad_byte() {
     assert_eq!(out.status.code(), Some(1));
     assert!(stderr(&out).contains(":2: ") && stderr(&out).contains("byte offset 16"), "{}", stderr(&out));
 }
+
+#[test]
+fn a_shipped_scenario_runs_shorter_than_its_compare_window_and_compare_says_why_it_cannot() {
+    let dir = common::temp_dir("short_run");
+    let p3 = common::scenario_path("p3_fencing_manoeuvring_target").display().to_string();
+    let out_dir = dir.join("p3");
+    let out = formation(&["run", &p3, "--duration", "2", "--no-log", "--out", out_dir.to_str().expect("utf-8")]);
+    assert!(out.status.success(), "a 2 s run of P3 is refused: {}", stderr(&out));
+    assert_eq!(summary(&out_dir)["status"]["state"], "completed", "{}", stdout(&out));
+    let p1 = common::scenario_path("p1_pbsmc_formation").display().to_string();
+    let cmp_dir = dir.join("p1");
+    let out = formation(&["compare", &p1, "--duration", "5", "--out", cmp_dir.to_str().expect("utf-8")]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = stderr(&out);
+    assert!(err.contains("`compare.bound_after` = 100 s") && err.contains("(5 s)"), "{err}");
+}

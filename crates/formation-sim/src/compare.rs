@@ -67,6 +67,16 @@ pub enum CompareError {
     /// a requested label is not in the scenario
     #[error("no controller labelled `{0}` in `[compare]` (available: {1})")]
     UnknownLabel(String, String),
+    /// the window of the error bound starts at or after the end of the runs
+    #[error(
+        "`compare.bound_after` = {bound_after} s starts at or after the end of the runs ({duration} s): lower it or run longer"
+    )]
+    Window {
+        /// `compare.bound_after` [s]
+        bound_after: f64,
+        /// the runs' duration [s]
+        duration: f64,
+    },
     /// a run failed
     #[error("run `{0}`: {1}")]
     Run(String, SimError),
@@ -86,6 +96,9 @@ pub fn compare_recorded(
     log_dir: Option<&std::path::Path>,
 ) -> Result<Comparison, CompareError> {
     let c = s.compare.as_ref().ok_or(CompareError::NoSection)?;
+    if c.bound_after >= s.simulation.duration {
+        return Err(CompareError::Window { bound_after: c.bound_after, duration: s.simulation.duration });
+    }
     let mut rows = Vec::new();
     for (label, variant) in variants(s, labels)? {
         let log = log_dir.map(|d| d.join(format!("{label}.mcap")));

@@ -59,8 +59,10 @@ impl CompareConfig {
         if !(self.band.is_finite() && self.band > 0.0) {
             return Err(ConfigError::new("band", format!("must be finite and positive, got {}", self.band)));
         }
-        if !(self.bound_after.is_finite() && self.bound_after >= 0.0 && self.bound_after < s.simulation.duration) {
-            return Err(ConfigError::new("bound_after", "must lie in [0, duration)"));
+        // a window past a shorter run is refused by `compare` itself, so `run --duration`
+        // of a shipped scenario stays possible
+        if !(self.bound_after.is_finite() && self.bound_after >= 0.0) {
+            return Err(ConfigError::new("bound_after", "must be finite and non-negative"));
         }
         for (k, v) in self.variants.iter().enumerate() {
             if v.name.trim().is_empty() || v.name.contains(',') {
