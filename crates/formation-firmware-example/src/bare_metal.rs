@@ -1,5 +1,8 @@
 //! Startup, vector table, fault handlers, the USART and the frame loop of the image.
 
+use core::sync::atomic::{AtomicU32, Ordering};
+
+use formation_firmware_example::ticks::{self, MEASURED, Probe};
 use formation_wire::{Deframer, Kind, MAX_FRAME, Server};
 
 mod uart;
@@ -110,11 +113,52 @@ pub fn serve_frame(server: &mut Server, kind: u8, payload: &[u8], out: &mut [u8]
     server.handle(kind, payload, out)
 }
 
-/// After reset: the example's tick, the `Boot` report, then the frame loop.
+/// Bytes of stack below the probe's stack pointer painted before each measured tick: more
+/// than the largest static bound of `scripts/stack-sizes` (a reading of this many bytes
+/// means the tick went at least this deep).
+const PAINT_BYTES: usize = 8 * 1024;
+
+/// The word the stack is painted with.
+const PAINT: u32 = 0xA5C3_5A3C;
+
+/// The stack each measured tick used [bytes], in the order of `ticks::MEASURED`: the
+/// high-water mark of the painted stack below the probe. Written at reset, before the
+/// `Boot` frame (this image has no startup code zeroing `.bss`: every entry is written
+/// before it is read); read by `scripts/firmware-instructions` through QEMU's monitor.
+#[unsafe(no_mangle)]
+pub static TICK_STACK_BYTES: [AtomicU32; MEASURED.len()] = [const { AtomicU32::new(0) }; MEASURED.len()];
+
+/// Paints the stack below itself, runs the tick, and records how far down the paint was
+/// overwritten. Interrupts are off, so nothing but the tick writes below the stack pointer.
+struct StackProbe;
+
+impl Probe for StackProbe {
+    #[inline(always)]
+    fn measure(&mut self, index: usize, tick: impl FnOnce()) {
+        let sp: usize;
+        // SAFETY: reads the stack pointer, no side effect
+        unsafe { core::arch::asm!("mov {}, sp", out(reg) sp) };
+        let bottom = sp - PAINT_BYTES;
+        for addr in (bottom..sp).step_by(4) {
+            // SAFETY: free stack below the stack pointer (RAM, word aligned), not in use
+            unsafe { core::ptr::write_volatile(addr as *mut u32, PAINT) };
+        }
+        tick();
+        // SAFETY: the same words, read back
+        let touched = (bottom..sp).step_by(4).find(|&a| unsafe { core::ptr::read_volatile(a as *const u32) } != PAINT);
+        if let Some(slot) = TICK_STACK_BYTES.get(index) {
+            slot.store((sp - touched.unwrap_or(sp)) as u32, Ordering::Relaxed);
+        }
+    }
+}
+
+/// After reset: the example's tick, one tick of every controller (measured), the `Boot`
+/// report, then the frame loop.
 #[unsafe(no_mangle)]
 extern "C" fn firmware_main() -> ! {
     uart::init();
     let self_test = formation_firmware_example::run_one_tick();
+    ticks::run_every_tick(&mut StackProbe);
     send(Kind::Boot, &self_test.to_bits().to_le_bytes());
     let mut deframer = Deframer::new();
     let mut server = Server::new();

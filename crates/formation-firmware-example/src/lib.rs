@@ -3,7 +3,8 @@
 //! `cargo build -p formation-firmware-example --target thumbv7em-none-eabihf --release`.
 //!
 //! The library holds the example's tick and its inputs (so that a host test can run the
-//! same tick); `src/main.rs` is the image: startup, vector table, UART and the frame loop of
+//! same tick), and every controller's tick wrapper with the benches' inputs (`ticks`,
+//! `cases`); `src/main.rs` is the image: startup, vector table, UART and the frame loop of
 //! `formation_wire::Server`.
 #![no_std]
 // the tick wrappers are exported symbols of the image (`no_mangle`)
@@ -11,6 +12,7 @@
 
 use core::hint::black_box;
 
+pub mod cases;
 pub mod ticks;
 
 use formation_core::control::{CollisionFreeFormation, CollisionFreeFormationParams, FormationCommand};
@@ -73,7 +75,5 @@ pub fn run_one_tick() -> f32 {
     }
     let mut out = ctrl.tick(&Observation::alone(0.0, own), 0.01);
     p0_tick(black_box(&mut ctrl), black_box(&own), black_box(&received), black_box(&sensed), &mut out);
-    // every controller's tick linked into the image (not run): `scripts/stack-sizes`
-    black_box(ticks::tick_addresses());
     out.applied.x
 }

@@ -1,6 +1,8 @@
-//! The image: on reset it enables the FPU, runs the size example's P0 tick and reports it
-//! (a `Boot` frame), then serves `formation_wire` frames over USART1 for ever: configure a
-//! drone's P0 controller, tick it, reply with its command. Fault handlers report a `Fault`
+//! The image: on reset it enables the FPU, runs the size example's P0 tick, then one tick of
+//! every controller with a stack probe around it (`ticks::run_every_tick`, counted by
+//! `scripts/firmware-instructions`), reports the first (a `Boot` frame), then serves
+//! `formation_wire` frames over USART1 for ever: configure a drone's P0 controller, tick
+//! it, reply with its command. Fault handlers report a `Fault`
 //! frame and stop. Board: QEMU's `netduinoplus2` (STM32F405: the memory map of `link.x`,
 //! USART1 at 0x4001_1000). Build with
 //! `cargo build -p formation-firmware-example --target thumbv7em-none-eabihf --release`.
