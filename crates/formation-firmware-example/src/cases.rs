@@ -32,7 +32,9 @@ use formation_core::performance::{EnvelopeKind, EnvelopeParams};
 use formation_core::potential::{CollisionConnectivityParams, ObstaclePotentialParams};
 use formation_core::saturation::BoundaryLayer;
 use formation_core::signal::Schedule;
-use formation_core::{Message, Observation, ObstacleReading, OwnState, Real, Received, SensedNeighbour, Vec3};
+use formation_core::{
+    LeaderReading, Message, Observation, ObstacleReading, OwnState, Real, Received, SensedNeighbour, Vec3,
+};
 
 use crate::ticks::P4_DELAY_CAPACITY;
 
@@ -317,6 +319,8 @@ pub struct Case {
     pub obstacles: [ObstacleReading<f32>; MAX_OBSTACLES],
     /// obstacles in use
     pub obstacle_count: usize,
+    /// the leader's state as heard (`None` in every bench case)
+    pub leader: Option<LeaderReading<f32>>,
 }
 
 impl Case {
@@ -344,7 +348,22 @@ impl Case {
                 normal: Vec3::new(c(cos(a)), c(sin(a)), 0.0),
             };
         }
-        Self { own, received, sensed, obstacles, obstacle_count: obstacle_count.min(MAX_OBSTACLES) }
+        Self { own, received, sensed, obstacles, obstacle_count: obstacle_count.min(MAX_OBSTACLES), leader: None }
+    }
+
+    /// As [`Case::new`] without obstacles, and the leader heard: 30 m ahead of the drone's
+    /// slot, flying as the drone flies (50 m/s, heading 30 degrees), climbing at 2 degrees,
+    /// so that the leader estimator's angles are not zero (not a bench case: the benches
+    /// hear no leader, and their zero angles take libm's small-argument shortcut).
+    pub fn with_leader() -> Self {
+        let own = own_state::<f32>();
+        let leader = LeaderReading {
+            position: own.position + Vec3::new(26.0, 15.0, 0.0),
+            speed: 50.0,
+            heading: c(30.0_f64.to_radians()),
+            path_angle: c(2.0_f64.to_radians()),
+        };
+        Self { leader: Some(leader), ..Self::new(0) }
     }
 
     /// The observation a tick reads (time 1 s, the target of [`target`]).
@@ -356,7 +375,7 @@ impl Case {
             sensed: &self.sensed,
             obstacles: self.obstacles.get(..self.obstacle_count).unwrap_or(&[]),
             target: Some(target()),
-            leader: None,
+            leader: self.leader,
         }
     }
 }

@@ -62,9 +62,10 @@ tick_wrapper! {
 
 /// The measured ticks in the order [`run_every_tick`] runs them: the wrapper that runs
 /// and the host bench (`benches/tick_instructions.rs`, `benches/baseline/instructions.toml`)
-/// that ticks the same controller on the same inputs. Read by
+/// that ticks the same controller on the same inputs (the last one has no bench: P1 with
+/// the leader heard, [`Case::with_leader`]). Read by
 /// `scripts/firmware-instructions`: one line each, `("wrapper", "bench"),`.
-pub const MEASURED: [(&str, &str); 10] = [
+pub const MEASURED: [(&str, &str); 11] = [
     ("p0_collision_free_formation_tick", "p0_collision_free_formation_f32/9"),
     ("p1_pbsmc_tick", "p1_pbsmc_f32/9"),
     ("p1_consensus_formation_tick", "p1_consensus_formation_f32/9"),
@@ -75,6 +76,7 @@ pub const MEASURED: [(&str, &str); 10] = [
     ("p3_target_fencing_tick", "p3_target_fencing_obstacles_0_f32/9"),
     ("p3_target_fencing_tick", "p3_target_fencing_obstacles_4_f32/9"),
     ("p3_target_fencing_tick", "p3_target_fencing_obstacles_16_f32/9"),
+    ("p1_pbsmc_tick", "p1_pbsmc_leader_heard_f32/9"),
 ];
 
 /// Runs one measured tick: on the image a stack probe around it, on the host the tick alone.
@@ -106,6 +108,7 @@ pub fn run_every_tick(probe: &mut impl Probe) {
     for (index, obstacles) in [(7, 0), (8, 4), (9, 16)] {
         measure(probe, index, cases::p3_target_fencing, p3_target_fencing_tick, &Case::new(obstacles));
     }
+    measure(probe, 10, cases::p1_pbsmc, p1_pbsmc_tick, &Case::with_leader());
 }
 
 /// One wrapper's tick.
