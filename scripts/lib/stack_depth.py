@@ -45,6 +45,8 @@ header = re.compile(r"^([0-9a-f]+) <(.+)>:$")
 direct = re.compile(r"\s(bl|blx|b|b\.w)\s+(?:#-?\w+\s+)?(?:0x)?([0-9a-f]+)\s+<([^>+]+)(\+0x[0-9a-f]+)?>")
 for line in listing.splitlines():
     m = header.match(line)
+    if m and m.group(2).startswith("$"):
+        continue  # ARM mapping symbols ($t thumb code, $d data: a literal pool) inside a function
     if m:
         current = int(m.group(1), 16) & ~1
         calls.setdefault(current, set())
