@@ -5,31 +5,10 @@
 
 #![allow(dead_code)]
 
-use formation_core::control::attitude_loop::AttitudeLoopParams;
-use formation_core::control::cascade_pid::p4_table1;
-use formation_core::control::integral_backstepping_smc::IbsmcGains;
 use formation_core::control::{
-    CascadePid, CollisionFreeFormation, CollisionFreeFormationParams, ConsensusFormation, ConsensusFormationParams,
-    DelaySynchronization, DelaySynchronizationParams, ImprovedSmc, ImprovedSmcParams, Pbsmc, PbsmcParams, PidParams,
+    CollisionFreeFormation, ConsensusFormation, ImprovedSmc, Pbsmc, SlungLoadTransport, TargetFencing,
 };
-use formation_core::control::{
-    FencingActuator, SlungLoadTransport, SlungLoadTransportParams, TargetFencing, TargetFencingParams,
-};
-use formation_core::formation::LoadTrajectoryParams;
-use formation_core::formation::reference::FormationReferenceParams;
-use formation_core::formation::super_ellipse::SuperEllipseParams;
-use formation_core::graph::RangeWeightParams;
-use formation_core::model::KinematicLimits;
-use formation_core::model::OnboardModel;
-use formation_core::model::ThrustLoadBankModel;
-use formation_core::model::fixed_wing_point_mass::FixedWingParams;
 use formation_core::observation::TargetReading;
-use formation_core::observer::leader_estimator::LeaderEstimatorParams;
-use formation_core::observer::{EdoParams, FixedTimeDifferentiatorParams, TargetEstimate};
-use formation_core::performance::{EnvelopeKind, EnvelopeParams};
-use formation_core::potential::{CollisionConnectivityParams, ObstaclePotentialParams};
-use formation_core::saturation::BoundaryLayer;
-use formation_core::signal::Schedule;
 use formation_core::{Message, Observation, ObstacleReading, OwnState, Real, Received, SensedNeighbour, Vec3};
 
 /// Neighbour counts every controller tick is measured at.
@@ -63,255 +42,29 @@ pub fn c<T: Real>(x: f64) -> T {
     formation_core::math::cst(x)
 }
 
-/// P0's controller (Table 1 gains) on P0's fixed-wing model, warm-started at the bench
-/// drone's own state.
-pub fn p0_collision_free_formation<T: Real>() -> CollisionFreeFormation<T> {
-    let params = CollisionFreeFormationParams::p0(OnboardModel::FixedWing(FixedWingParams::default()));
-    let mut ctrl = CollisionFreeFormation::new(params).unwrap_or_else(|e| panic!("P0 parameters: {e}"));
-    ctrl.warm_start(&own_state());
-    ctrl
+pub use formation_firmware_example::cases::{P4CascadePid, P4DelaySynchronization, own_state, target};
+
+/// `$name::<T>()`: the firmware image's case of the same name (its gains, states and warm
+/// starts, so the host and the M4F counts are of one tick), its parameters refused loudly.
+macro_rules! controllers_of_the_image {
+    ($($name:ident: $ty:ty, $what:literal;)*) => {$(
+        #[doc = concat!("The ", $what, " controller of the firmware image's cases (`cases::", stringify!($name), "`).")]
+        pub fn $name<T: Real>() -> $ty {
+            formation_firmware_example::cases::$name::<T>()
+                .unwrap_or_else(|| panic!("{} parameters are refused", $what))
+        }
+    )*};
 }
 
-/// P1's PBSMC (section 5.1 gains, Table 1 limits) in a slot 30 m behind the leader.
-pub fn p1_pbsmc<T: Real>() -> Pbsmc<T> {
-    Pbsmc::new(PbsmcParams::p1(slot())).unwrap_or_else(|e| panic!("P1 parameters: {e}"))
-}
-
-/// P1's consensus (CC) baseline with the gains of scenarios/p1_pbsmc_formation.toml.
-pub fn p1_consensus_formation<T: Real>() -> ConsensusFormation<T> {
-    let params = ConsensusFormationParams {
-        limits: KinematicLimits::default(),
-        estimator: LeaderEstimatorParams::default(),
-        offset: slot(),
-        position_gain: c(0.05),
-        velocity_gain: c(0.5),
-        leader_weight: c(1.0),
-    };
-    ConsensusFormation::new(params).unwrap_or_else(|e| panic!("CC parameters: {e}"))
-}
-
-/// P1's improved SMC (ISMC) baseline with the gains of scenarios/p1_pbsmc_formation.toml.
-pub fn p1_improved_smc<T: Real>() -> ImprovedSmc<T> {
-    let params = ImprovedSmcParams {
-        limits: KinematicLimits::default(),
-        estimator: LeaderEstimatorParams::default(),
-        offset: slot(),
-        lambda: c(0.2),
-        reaching_gain: c(0.5),
-        switching_gain: c(0.5),
-        boundary_layer: BoundaryLayer::Saturation { width: c(1.0) },
-    };
-    ImprovedSmc::new(params).unwrap_or_else(|e| panic!("ISMC parameters: {e}"))
-}
-
-/// Loop-delay rings of the P4 controllers in the benches [control periods]: P4's 0.5 s
-/// delay and 1 s synchronisation window at 100 Hz need 100 (the simulator keeps 1024 for
-/// any scenario).
-pub const P4_DELAY_CAPACITY: usize = 128;
-
-/// P4's cascade PID as the benches build it.
-pub type P4CascadePid<T> = CascadePid<T, P4_DELAY_CAPACITY>;
-
-/// P4's delay-compensated synchronisation as the benches build it.
-pub type P4DelaySynchronization<T> = DelaySynchronization<T, P4_DELAY_CAPACITY>;
-
-/// P4's cascade PID (Table 1 gains), 1.5 kg quadrotor, 0.5 s position delay.
-pub fn p4_cascade_pid<T: Real>() -> P4CascadePid<T> {
-    let mut params = p4_table1(p4_reference(), c(1.5), c(DT));
-    params.position_delay = c(0.5);
-    CascadePid::new(params).unwrap_or_else(|e| panic!("P4 PID parameters: {e}"))
-}
-
-/// P4's synchronisation controller with the gains of scenarios/p4_delay_synchronization.toml
-/// (0.5 s delay, prediction on), drone 1 of a ring of 3.
-pub fn p4_delay_synchronization<T: Real>() -> P4DelaySynchronization<T> {
-    let params = DelaySynchronizationParams {
-        reference: p4_reference(),
-        mass: c(1.5),
-        gravity: c(9.81),
-        lambda1: Vec3::repeat(c(0.4)),
-        lambda2: Vec3::repeat(c(0.25)),
-        lambda3: Vec3::repeat(c(0.05)),
-        chi: c(0.05),
-        sync_integral_limit: c(10.0),
-        sync_window: c(1.0),
-        derivative_filter: c(0.05),
-        previous: Some(0),
-        next: Some(2),
-        attitude: AttitudeLoopParams {
-            angle_gain: Vec3::new(c(6.0), c(6.0), c(2.5)),
-            rate: PidParams {
-                kp: Vec3::new(c(0.1), c(0.1), c(0.2)),
-                ki: Vec3::new(c(0.0), c(0.0), c(0.05)),
-                kd: Vec3::new(c(0.002), c(0.002), c(0.0)),
-                integral_limit: Vec3::repeat(c(0.05)),
-                derivative_filter: c(0.01),
-                output_limit: Vec3::repeat(c(1.0)),
-            },
-            delay: c(0.0),
-        },
-        position_delay: c(0.5),
-        predict: true,
-        period: c(DT),
-        max_tilt: c(35.0_f64.to_radians()),
-        max_thrust: c(1.5 * 9.81 * 2.0),
-    };
-    DelaySynchronization::new(params).unwrap_or_else(|e| panic!("P4 synchronisation parameters: {e}"))
-}
-
-/// A P4 reference: the centre at the bench drone, 50 m/s at 30 degrees, a 20 m circle slot.
-fn p4_reference<T: Real>() -> FormationReferenceParams<T> {
-    FormationReferenceParams {
-        centre: Vec3::new(c(3.0), c(-2.0), c(120.0)),
-        speed: Schedule::constant(c(50.0)),
-        heading: Schedule::constant(c(30.0_f64.to_radians())),
-        path_angle: Schedule::constant(c(0.0)),
-        shape: Some(SuperEllipseParams {
-            a: Schedule::constant(c(20.0)),
-            b: Schedule::constant(c(20.0)),
-            exponent: Schedule::constant(c(1.0)),
-            phase: c(90.0_f64.to_radians()),
-            phase_rate: c(0.0),
-        }),
-    }
-}
-
-/// P1 formation slot of the bench drone relative to the leader [m].
-fn slot<T: Real>() -> Vec3<T> {
-    Vec3::new(c(-30.0), c(0.0), c(0.0))
-}
-
-/// P2 Table 1 drone (1.8 kg, arm 0.2 m, inertia of Table 1) with P2's IPPC + IBSMC + EDO
-/// (Tables 2 and 3, the gains and limits of scenarios/p2_slung_load_transport.toml), in the
-/// slot `[1.5, 0, 2.598]` m of that scenario's first drone. The load's path is the
-/// scenario's sinusoids carried along at the bench drone's velocity and placed so that the
-/// slot is at the bench drone at the bench time (1 s), so that the tick starts inside every
-/// envelope. One tick a period earlier is run first (it warm-starts the EDOs and the
-/// formation generator), so the measured tick is not the first.
-pub fn p2_slung_load_transport<T: Real>() -> SlungLoadTransport<T> {
-    let row = |r0: f64, ri: f64, a: f64, g1: f64| EnvelopeParams {
-        rho_0: c(r0),
-        rho_inf: c(ri),
-        alpha: c(a),
-        gamma_1: c(g1),
-        gamma_2: c(2.0),
-        gamma_3: c(2.0),
-        delta: c(0.8),
-    };
-    let own = own_state::<T>();
-    let offset = Vec3::new(c(1.5), c(0.0), c(2.598_076_211_353_316));
-    let amplitude = [3.0, 2.0, 0.5];
-    let angular_frequency = [0.05, 0.1, 0.2];
-    let phase = -core::f64::consts::FRAC_PI_2;
-    let t = 1.0;
-    // start + v t + A sin(w t + phase) + offset = own position at t = 1 s
-    let start: [T; 3] = core::array::from_fn(|k| {
-        own.position[k]
-            - offset[k]
-            - own.velocity[k] * c(t)
-            - c(amplitude[k] * (angular_frequency[k] * t + phase).sin())
-    });
-    let params = SlungLoadTransportParams {
-        mass: c(1.8),
-        gravity: c(9.81),
-        inertia: [c(0.03), c(0.03), c(0.04)],
-        arm_length: c(0.2),
-        load: LoadTrajectoryParams {
-            start,
-            velocity: [own.velocity.x, own.velocity.y, own.velocity.z],
-            amplitude: amplitude.map(c),
-            angular_frequency: angular_frequency.map(c),
-            phase: [c(phase); 3],
-        },
-        offset,
-        coupling: c(1.0),
-        envelope: Some(EnvelopeKind::Adaptive),
-        envelopes: [
-            row(0.5, 0.3, 0.5, 5.0),
-            row(1.0, 0.5, 0.5, 5.0),
-            row(1.0, 0.5, 0.8, 10.0),
-            row(0.2, 0.1, 0.8, 10.0),
-        ],
-        gains: [
-            IbsmcGains { k: [c(0.2), c(0.1), c(0.1), c(1.0), c(2.0)] },
-            IbsmcGains { k: [c(20.0), c(15.0), c(2.0), c(1.0), c(2.0)] },
-            IbsmcGains { k: [c(10.0), c(5.0), c(1.0), c(1.0), c(0.5)] },
-        ],
-        switching: [BoundaryLayer::Tanh { width: c(0.05) }, BoundaryLayer::Tanh { width: c(0.05) }],
-        integral: true,
-        observer: Some([
-            EdoParams { l: [c(5.0), c(50.0), c(100.0)], phi_gain: c(0.0) },
-            EdoParams { l: [c(5.0), c(50.0), c(100.0)], phi_gain: c(0.0) },
-        ]),
-        aux_gain: Some(c(5.0)),
-        input_limits: [c(60.0), c(15.0), c(15.0), c(1.0)],
-        yaw: c(0.0),
-        max_tilt: c(35.0_f64.to_radians()),
-        derivative_filter: c(0.02),
-    };
-    let mut ctrl = SlungLoadTransport::new(params).unwrap_or_else(|e| panic!("P2 parameters: {e}"));
-    // the warm-up tick one period earlier, one period's flight back along the path
-    let mut warm = own;
-    warm.position -= own.velocity * c::<T>(DT);
-    formation_core::Controller::tick(&mut ctrl, &Observation::alone(c(t - DT), warm), c(DT));
-    ctrl
-}
-
-/// P3 eq. (22) with the scenario-2 gains of scenarios/p3_fencing_manoeuvring_target.toml
-/// (c1 = 0.7, c2 = 0.5, c3 = 1, k_c = 0.001, tau = 0.5, mu = 100 m, r_in = 10 m, D_s = 60 m,
-/// chi = 2, varpi = 1.5, k_o = 1, the observer of that file) on P3's bounded fixed-wing
-/// (section 4: 20 kg, T, n, phi bounds), the observer warm-started 0.6 m off the bench target.
-pub fn p3_target_fencing<T: Real>() -> TargetFencing<T> {
-    let (mu, r_in) = (c(100.0), c(10.0));
-    let params = TargetFencingParams {
-        c1: c(0.7),
-        c2: c(0.5),
-        c3: c(1.0),
-        kc: c(0.001),
-        weight: RangeWeightParams { sensing_range: mu, decay_rate: c(0.5) },
-        pair: CollisionConnectivityParams {
-            body_radius: r_in,
-            avoidance_radius: c(60.0),
-            sensing_range: mu,
-            attraction: true,
-        },
-        obstacle: ObstaclePotentialParams {
-            body_radius: r_in,
-            margin: c(2.0),
-            sensing_range: mu,
-            gain: c(1.0),
-            varpi: c(1.5),
-        },
-        observer: FixedTimeDifferentiatorParams {
-            alpha: c(0.9),
-            beta: c(1.1),
-            kappa: [c(15.0), c(75.0), c(125.0)],
-            kappa_bar: [c(15.0), c(75.0), c(125.0)],
-            substeps: 10,
-        },
-        actuator: FencingActuator::FixedWing(ThrustLoadBankModel::p3()),
-    };
-    let mut ctrl = TargetFencing::new(params).unwrap_or_else(|e| panic!("P3 parameters: {e}"));
-    let own = own_state::<T>();
-    // 0.6 m off the measurement: the observer's error is not zero (at zero error its
-    // `|e|^p` terms skip `powf`, which would hide most of its cost)
-    ctrl.warm_start(TargetEstimate {
-        position: target::<T>().position + Vec3::new(c(0.5), c(-0.3), c(0.2)),
-        velocity: own.velocity,
-        acceleration: Vec3::zeros(),
-    });
-    ctrl
-}
-
-/// The target every [`Case`] reports (P3 reads it; the other controllers ignore it): 10 m
-/// to the bench drone's left, level with it, flying with it.
-pub fn target<T: Real>() -> TargetReading<T> {
-    TargetReading { position: own_state::<T>().position + Vec3::new(c(-5.0), c(8.66), c(0.0)) }
-}
-
-/// The bench drone: level flight at 50 m/s heading 30 degrees, 120 m up, in a local frame.
-pub fn own_state<T: Real>() -> OwnState<T> {
-    OwnState::new(Vec3::new(c(3.0), c(-2.0), c(120.0)), Vec3::new(c(43.3), c(25.0), c(0.5)))
+controllers_of_the_image! {
+    p0_collision_free_formation: CollisionFreeFormation<T>, "P0";
+    p1_pbsmc: Pbsmc<T>, "P1 PBSMC";
+    p1_consensus_formation: ConsensusFormation<T>, "P1 CC";
+    p1_improved_smc: ImprovedSmc<T>, "P1 ISMC";
+    p4_cascade_pid: P4CascadePid<T>, "P4 PID";
+    p4_delay_synchronization: P4DelaySynchronization<T>, "P4 synchronisation";
+    p2_slung_load_transport: SlungLoadTransport<T>, "P2";
+    p3_target_fencing: TargetFencing<T>, "P3";
 }
 
 /// Most neighbours or obstacles a [`Case`] holds.

@@ -1,11 +1,10 @@
-//! The inputs of the measured ticks: every controller built as the host benches build it
-//! (`benches/support/mod.rs`, the same gains, states and warm starts), in `f32`, and the
-//! benches' observation with [`NEIGHBOURS`] neighbours, so that the image's counts on the
-//! Cortex-M4F (`scripts/firmware-instructions`) and the host's callgrind counts
-//! (`scripts/instructions`, the `/9` rows) are of the same tick on the same inputs.
-//!
-//! A copy, not a shared module: the benches' setup uses `std` (`f64::sin`, `panic!` with
-//! the error); here the `f64` trigonometry is libm's and a refused parameter set is `None`.
+//! The inputs of the measured ticks: every controller with the benches' gains, states and
+//! warm starts, and the benches' observation with [`NEIGHBOURS`] neighbours, in any scalar.
+//! The host benches (`benches/support/mod.rs`) build their controllers from these same
+//! functions, so that the image's counts on the Cortex-M4F (`scripts/firmware-instructions`)
+//! and the host's callgrind counts (`scripts/instructions`, the `/9` rows) are of the same
+//! tick on the same inputs. `no_std`: the `f64` trigonometry is libm's and a refused
+//! parameter set is `None`.
 
 use formation_core::control::attitude_loop::AttitudeLoopParams;
 use formation_core::control::cascade_pid::p4_table1;
