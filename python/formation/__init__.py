@@ -6,7 +6,7 @@ Load a scenario, run it or step it, get numpy arrays back::
     scenario = formation.Scenario.shipped("p0_collision_free_formation")
     result = formation.run(scenario, seed=7, duration=20.0)
     result.positions.shape         # (T, N, 3)
-    result.metrics["min_distance"] # the run's metrics, as in summary.json
+    result.metrics["min_pairwise_distance"] # the run's metrics, as in summary.json
 
 Everything runs in Rust (``formation._formation``); this module only re-exports it and
 wraps the raw results in small classes. Errors are :class:`FormationError` subclasses
@@ -55,6 +55,11 @@ from ._formation import (
 )
 
 __version__: str = _formation.__version__
+
+
+def _scenario_from_toml(text: str, source: str) -> Scenario:
+    """Rebuilds a pickled :class:`Scenario` from its TOML text (``Scenario.__reduce__``)."""
+    return Scenario.from_toml(text, name=source)
 
 __all__ = [
     "AntiWindup",

@@ -71,8 +71,17 @@ class Scenario:
         """The scenario as a dict of plain values (round-trips through ``from_dict``)."""
     def to_toml(self) -> str:
         """The scenario as TOML text (round-trips through ``from_toml``)."""
-    def replace(self, *, seed: Optional[int] = None, duration: Optional[float] = None) -> Scenario:
-        """The same scenario with another seed and/or duration, validated."""
+    def replace(
+        self,
+        changes: Optional[Dict[str, Any]] = None,
+        *,
+        seed: Optional[int] = None,
+        duration: Optional[float] = None,
+    ) -> Scenario:
+        """The same scenario with ``changes`` set at their key paths (``"network.loss_probability"``,
+        ``"agents[*].mass"``) and another seed and/or duration, validated."""
+    def __reduce__(self) -> Any:
+        """Pickles through the TOML text."""
     @property
     def name(self) -> str:
         """Short name, used for output folders."""

@@ -5,6 +5,8 @@ use std::path::PathBuf;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
+use formation_sim::scenario::key_path;
+
 use crate::convert::{count, from_toml, to_toml};
 use crate::errors::{keyed_scenario_error, scenario_error, unknown_scenario};
 use crate::shipped::SHIPPED;
@@ -64,6 +66,29 @@ impl Scenario {
     ) -> PyResult<Self> {
         let seed = seed.map(|s| count(s, "seed")).transpose()?;
         self.with_overrides(py, seed, duration)
+    }
+}
+
+impl Scenario {
+    /// The scenario with each `path: value` of `changes` set in its document, validated again.
+    fn with_keys(&self, py: Python<'_>, changes: &Bound<'_, PyDict>) -> PyResult<Self> {
+        let mut doc = toml::Value::try_from(&self.inner)
+            .map_err(|e| crate::errors::FormationError::new_err(format!("cannot serialise the scenario: {e}")))?;
+        let mut paths = Vec::new();
+        for (key, value) in changes.iter() {
+            let path: String = key.extract().map_err(|_| {
+                crate::errors::argument_error("changes", "keys must be key paths (str), such as `agents[*].mass`", false)
+            })?;
+            let value = to_toml(&value, &path, 0)?;
+            key_path::set(&mut doc, &path, &value).map_err(|e| keyed_scenario_error(&self.source, &path, &e))?;
+            paths.push(path);
+        }
+        let text = toml::to_string(&doc)
+            .map_err(|e| keyed_scenario_error(&self.source, "", &format!("cannot express as TOML: {e}")))?;
+        let arguments: Vec<(&str, &str)> = paths.iter().map(|p| (p.as_str(), "changes")).collect();
+        py.detach(|| formation_sim::Scenario::from_toml(&text, &self.source))
+            .map(|inner| Self { inner, source: self.source.clone() })
+            .map_err(|e| unlocated(&e, &self.source, &arguments))
     }
 }
 
@@ -186,11 +211,31 @@ impl Scenario {
         self.inner.simulation.seed
     }
 
-    /// The same scenario with another seed and/or duration, validated; a refused value
-    /// raises `ScenarioError` naming its key (`simulation.duration`) and the argument.
-    #[pyo3(signature = (*, seed = None, duration = None))]
-    fn replace(&self, py: Python<'_>, seed: Option<&Bound<'_, PyAny>>, duration: Option<f64>) -> PyResult<Self> {
-        self.with_arguments(py, seed, duration)
+    /// The same scenario with the values of `changes` set at their key paths (the paths the
+    /// errors print: `network.loss_probability`, `agents[2].mass`, `agents[*].mass` for every
+    /// drone, `controller.collision_free_formation.max_force`) and another seed and/or
+    /// duration, validated; a refused value raises `ScenarioError` naming its key and the
+    /// argument.
+    #[pyo3(signature = (changes = None, *, seed = None, duration = None))]
+    fn replace(
+        &self,
+        py: Python<'_>,
+        changes: Option<&Bound<'_, PyDict>>,
+        seed: Option<&Bound<'_, PyAny>>,
+        duration: Option<f64>,
+    ) -> PyResult<Self> {
+        let base = match changes {
+            Some(c) if !c.is_empty() => self.with_keys(py, c)?,
+            _ => self.clone(),
+        };
+        base.with_arguments(py, seed, duration)
+    }
+
+    /// Pickles through the TOML text (and the source it names in errors), so a scenario
+    /// goes to `multiprocessing`, Ray or Dask workers.
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, (String, String))> {
+        let rebuild = py.import("formation")?.getattr("_scenario_from_toml")?;
+        Ok((rebuild, (self.inner.to_toml(), self.source.clone())))
     }
 
     fn __eq__(&self, other: &Self) -> bool {

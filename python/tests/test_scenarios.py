@@ -126,3 +126,49 @@ def test_messages_are_the_command_lines(tmp_path, p0):
         formation.Scenario.from_file(path)
     assert e.value.key == "agents[0].mass"
     assert cli.stderr.strip() == f"error: {e.value}"
+
+
+def test_every_shipped_scenario_pickles_to_an_equal_scenario():
+    import pickle
+
+    for name in formation.scenarios():
+        s = formation.Scenario.shipped(name)
+        back = pickle.loads(pickle.dumps(s))
+        assert back == s, name
+        assert back.source == s.source
+
+
+def _min_distance(scenario):
+    return formation.run(scenario, duration=2.0).metrics["min_pairwise_distance"]
+
+
+def test_a_pickled_scenario_runs_in_worker_processes_as_here(p0):
+    from concurrent.futures import ProcessPoolExecutor
+    import multiprocessing
+
+    seeds = [p0.replace(seed=k) for k in range(3)]
+    here = [_min_distance(s) for s in seeds]
+    with ProcessPoolExecutor(2, mp_context=multiprocessing.get_context("spawn")) as pool:
+        there = list(pool.map(_min_distance, seeds))
+    assert there == here
+
+
+def test_replace_sets_key_paths(p0):
+    s = p0.replace({"network.loss_probability": 0.25, "agents[*].mass": 15.0, "agents[2].mass": 14.0}, seed=9)
+    d = s.to_dict()
+    assert d["network"]["loss_probability"] == 0.25
+    assert [a["mass"] for a in d["agents"]] == [15.0, 15.0, 14.0] + [15.0] * (p0.agent_count - 3)
+    assert s.seed == 9 and s.source == p0.source
+    assert p0.to_dict()["network"].get("loss_probability", 0.0) != 0.25, "the original is unchanged"
+    assert p0.replace({}) == p0
+
+
+def test_replace_refuses_a_bad_key_path_value_naming_it(p0):
+    with pytest.raises(formation.ScenarioError) as e:
+        p0.replace({"network.loss_probability": 1.5})
+    assert e.value.key == "network.loss_probability" and e.value.argument == "changes"
+    with pytest.raises(formation.ScenarioError) as e:
+        p0.replace({"agents[99].mass": 1.0})
+    assert "agents[99].mass" in str(e.value)
+    with pytest.raises(formation.ArgumentError):
+        p0.replace({3: 1.0})
