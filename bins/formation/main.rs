@@ -7,6 +7,7 @@ use std::time::{Duration, Instant};
 use anyhow::{Context, Result, bail};
 use clap::{Parser, Subcommand};
 use formation_sim::claims::{ClaimResult, Expected, Verdict};
+use formation_sim::scenario::shipped;
 use formation_sim::{RunOptions, Scenario, SimError, Simulation, Summary, firmware_link};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
@@ -38,7 +39,7 @@ enum Command {
     /// Run a scenario: writes `run.mcap` and `summary.json` into the output folder.
     #[command(after_help = EXIT_CODES)]
     Run {
-        /// the scenario file (TOML)
+        /// the scenario file (TOML), or the name of a shipped scenario (`formation list`)
         file: PathBuf,
         /// output folder [default: out/<scenario name>]
         #[arg(long)]
@@ -76,7 +77,7 @@ enum Command {
     /// prints the table, writes `compare.csv`, `compare.md` and `compare.html` (the table and
     /// each controller's curves overlaid; runs recorded in `compare/<label>.mcap`) into the output folder.
     Compare {
-        /// the scenario file (TOML)
+        /// the scenario file (TOML), or the name of a shipped scenario (`formation list`)
         file: PathBuf,
         /// comma-separated labels from `[compare]` (default: all)
         #[arg(long, value_delimiter = ',')]
@@ -90,7 +91,7 @@ enum Command {
     },
     /// Validate a scenario without running it.
     Check {
-        /// the scenario file (TOML)
+        /// the scenario file (TOML), or the name of a shipped scenario (`formation list`)
         file: PathBuf,
     },
     /// Run a scenario over a grid of varied keys times seeds, on every core: one row per run
@@ -143,9 +144,14 @@ enum Command {
     },
     /// List the shipped scenarios.
     List {
-        /// folder to list [default: ./scenarios, else the shipped ones]
+        /// folder to list [default: the scenarios shipped inside this binary]
         #[arg(long)]
         dir: Option<PathBuf>,
+    },
+    /// Print the shell completion script (`formation completions bash > ~/.local/share/bash-completion/completions/formation`).
+    Completions {
+        /// the shell
+        shell: clap_complete::Shell,
     },
 }
 
@@ -188,6 +194,12 @@ fn run_cli(cli: Cli) -> Result<ExitCode> {
         }
         Command::Sweep { file, delay, tolerance, out } => sweep(&file, &delay, tolerance, out),
         Command::List { dir } => list(dir),
+        Command::Completions { shell } => {
+            let mut script = Vec::new();
+            clap_complete::generate(shell, &mut <Cli as clap::CommandFactory>::command(), "formation", &mut script);
+            print_lines(&[String::from_utf8_lossy(&script).into_owned()]);
+            Ok(ExitCode::SUCCESS)
+        }
         Command::Campaign { file, vary, seeds, jobs, out, log, resume, duration, perturb } => {
             let args = campaign_command::CampaignArgs { file, vary, seeds, jobs, out, log, resume, duration, perturb };
             campaign_command::campaign(args)
@@ -289,7 +301,14 @@ fn parse_seed(text: &str) -> Result<u64, String> {
 
 /// The scenario file as text; a file that is not UTF-8 is refused with the offset of its first bad byte.
 fn read_scenario(file: &Path) -> Result<String> {
-    let bytes = std::fs::read(file).with_context(|| format!("{}: cannot read the scenario", file.display()))?;
+    if !file.exists()
+        && let Some(text) = shipped::text(&file.to_string_lossy())
+    {
+        return Ok(text.to_string());
+    }
+    let bytes = std::fs::read(file).with_context(|| {
+        format!("{}: cannot read the scenario (nor is it a shipped one: see `formation list`)", file.display())
+    })?;
     String::from_utf8(bytes).map_err(|e| {
         let at = e.utf8_error().valid_up_to();
         let line = e.as_bytes()[..at].iter().filter(|&&b| b == b'\n').count() + 1;
@@ -507,23 +526,37 @@ fn sci(x: f64) -> String {
 }
 
 fn list(dir: Option<PathBuf>) -> Result<ExitCode> {
-    let dir = dir.unwrap_or_else(|| {
-        let local = PathBuf::from("scenarios");
-        if local.is_dir() { local } else { Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios") }
-    });
+    let line = |name: &str, s: Result<Scenario, formation_sim::ScenarioError>| match s {
+        Ok(s) => format!("{name:<48} {}", s.description),
+        Err(e) => format!("{name:<48} (invalid: {e})"),
+    };
+    let Some(dir) = dir else {
+        let names = shipped::names();
+        let lines: Vec<String> =
+            names.iter().map(|n| line(n, Scenario::from_toml(shipped::text(n).unwrap_or_default(), n))).collect();
+        print_lines(&lines);
+        return Ok(ExitCode::SUCCESS);
+    };
     let mut entries: Vec<PathBuf> = std::fs::read_dir(&dir)
         .with_context(|| format!("{}: cannot list scenarios", dir.display()))?
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.extension().is_some_and(|e| e == "toml"))
         .collect();
     entries.sort();
-    for path in entries {
-        match Scenario::from_file(&path) {
-            Ok(s) => println!("{:<40} {}", path.display(), s.description),
-            Err(e) => println!("{:<40} (invalid: {e})", path.display()),
+    let lines: Vec<String> = entries.iter().map(|p| line(&p.display().to_string(), Scenario::from_file(p))).collect();
+    print_lines(&lines);
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Prints `lines` to stdout, stopping quietly when the reader has gone (`formation list | head`).
+fn print_lines(lines: &[String]) {
+    use std::io::Write as _;
+    let mut out = std::io::stdout().lock();
+    for l in lines {
+        if writeln!(out, "{l}").is_err() {
+            return;
         }
     }
-    Ok(ExitCode::SUCCESS)
 }
 
 #[cfg(test)]

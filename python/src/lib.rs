@@ -21,10 +21,6 @@ mod run;
 mod scenario;
 mod sim;
 
-mod shipped {
-    include!(concat!(env!("OUT_DIR"), "/shipped.rs"));
-}
-
 /// The native module; `formation/__init__.py` re-exports it.
 #[pymodule]
 fn _formation(m: &Bound<'_, PyModule>) -> PyResult<()> {

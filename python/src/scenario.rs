@@ -9,7 +9,7 @@ use formation_sim::scenario::key_path;
 
 use crate::convert::{count, from_toml, to_toml};
 use crate::errors::{keyed_scenario_error, scenario_error, unknown_scenario};
-use crate::shipped::SHIPPED;
+use formation_sim::scenario::shipped;
 
 /// How a scenario built from a dict is named in errors and logs.
 const DICT: &str = "<dict>";
@@ -77,7 +77,11 @@ impl Scenario {
         let mut paths = Vec::new();
         for (key, value) in changes.iter() {
             let path: String = key.extract().map_err(|_| {
-                crate::errors::argument_error("changes", "keys must be key paths (str), such as `agents[*].mass`", false)
+                crate::errors::argument_error(
+                    "changes",
+                    "keys must be key paths (str), such as `agents[*].mass`",
+                    false,
+                )
             })?;
             let value = to_toml(&value, &path, 0)?;
             key_path::set(&mut doc, &path, &value).map_err(|e| keyed_scenario_error(&self.source, &path, &e))?;
@@ -268,16 +272,12 @@ fn file_name(name: &str) -> String {
 /// The names of the shipped scenarios (the repository's `scenarios/`, built into the package).
 #[pyfunction]
 pub fn scenarios() -> Vec<&'static str> {
-    SHIPPED.iter().map(|(file, _)| file.trim_end_matches(".toml")).collect()
+    shipped::names()
 }
 
 /// The TOML text of the shipped scenario `name`, comments included.
 #[pyfunction]
 pub fn shipped_scenario_text(name: &str) -> PyResult<&'static str> {
-    let file = file_name(name);
-    SHIPPED
-        .iter()
-        .find(|(f, _)| *f == file)
-        .map(|(_, text)| *text)
+    shipped::text(name)
         .ok_or_else(|| unknown_scenario(format!("no shipped scenario `{name}`; there are: {}", scenarios().join(", "))))
 }

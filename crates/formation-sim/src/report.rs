@@ -96,8 +96,13 @@ pub fn write_report(log_path: &Path, out: &Path) -> Result<Vec<String>, ReportEr
         ));
         summary = None;
     }
-    // the scenario file named in the log, when it still reads and is the same scenario
-    let scenario = log.meta.as_ref().and_then(|m| Scenario::from_file(&m.source).ok().filter(|s| s.name == m.scenario));
+    // the scenario file named in the log (or the shipped scenario of that name), when it
+    // still reads and is the same scenario
+    let scenario = log.meta.as_ref().and_then(|m| {
+        let from_file = Scenario::from_file(&m.source).ok();
+        let shipped = || crate::scenario::shipped::text(&m.source).and_then(|t| Scenario::from_toml(t, &m.source).ok());
+        from_file.or_else(shipped).filter(|s| s.name == m.scenario)
+    });
     let html = page::with_warnings(render_with(&log, summary.as_ref(), scenario.as_ref()), &warnings);
     std::fs::write(out, html).map_err(|source| ReportError::Io { path: out.to_path_buf(), source })?;
     Ok(warnings)

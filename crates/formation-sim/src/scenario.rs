@@ -33,6 +33,7 @@ pub mod quadrotor_config;
 pub mod quadrotor_control_config;
 pub mod safety_config;
 pub mod sensing;
+pub mod shipped;
 pub mod simulation_settings;
 pub mod slung_load_config;
 pub mod slung_load_control_config;

@@ -1,11 +1,12 @@
-//! Embeds the repository's shipped scenarios (`../scenarios/*.toml`) in the extension, so an
-//! installed wheel lists and loads them anywhere. A build without that folder ships none.
+//! Embeds the repository's shipped scenarios (`../../scenarios/*.toml`) in the library, so the
+//! command line and an installed wheel list and load them anywhere. A build without that
+//! folder ships none.
 
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
 fn main() {
-    let dir = PathBuf::from(std::env::var("CARGO_MANIFEST_DIR").unwrap_or_default()).join("../scenarios");
+    let dir = PathBuf::from(std::env::var("CARGO_MANIFEST_DIR").unwrap_or_default()).join("../../scenarios");
     println!("cargo:rerun-if-changed={}", dir.display());
     let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
         .map(|entries| {
