@@ -46,6 +46,10 @@ pub struct ClaimResult {
     /// the verdict differs from `expected`: a claim expected to hold that does not, or a
     /// claim expected to fail that holds
     pub regression: bool,
+    /// what the run adds to the measured value (P3's obstacle claim: the drones that
+    /// entered an obstacle); left out when nothing
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub note: Option<String>,
     /// start of the claim's window [s], to tell an empty window
     #[serde(skip)]
     pub after: Option<f64>,
@@ -143,6 +147,7 @@ impl ClaimConfig {
             expected: self.expected.unwrap_or_default(),
             expected_reason: self.expected_reason.clone(),
             regression: false,
+            note: None,
             after: self.after,
         };
         result.judge(&RunStatus::completed(f64::INFINITY));

@@ -7,10 +7,12 @@ pub mod delay;
 pub mod graph;
 mod history;
 mod link;
+pub mod link_faults;
 pub mod topology;
 
 pub use channel::{LinkInfo, Network, NetworkStats};
 pub use config::{LinkDelay, NetworkConfig};
 pub use delay::DelayProfile;
 pub use graph::{is_strongly_connected, reaches};
+pub use link_faults::LinkFaults;
 pub use topology::{Edge, TopologyConfig};

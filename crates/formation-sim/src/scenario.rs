@@ -16,6 +16,7 @@ pub mod disturbance_config;
 pub mod dmpc_config;
 pub mod document;
 pub mod dryden_config;
+pub mod fault_config;
 pub mod fixed_wing_load_factor_config;
 /// The grid swarm of the throughput tests and benches, for the simulation's own tests.
 #[cfg(test)]

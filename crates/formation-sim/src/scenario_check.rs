@@ -39,6 +39,7 @@ pub fn validate(s: &Scenario) -> Result<(), ConfigError> {
     check_claims_have_pairs(s)?;
     check_leader(s, &*kind)?;
     check_world_extensions(s, &*kind)?;
+    check_faults(s)?;
     let key = s.controller.key();
     for i in 0..s.agents.len() {
         kind.build(&agent_context(s, &key, i))?;
@@ -145,6 +146,20 @@ fn check_world_extensions(s: &Scenario, kind: &dyn ControllerKind) -> Result<(),
                 ));
             }
         }
+    }
+    Ok(())
+}
+
+/// Every `[[faults]]` entry against the agents and the links of the topology.
+fn check_faults(s: &Scenario) -> Result<(), ConfigError> {
+    if s.faults.is_empty() {
+        return Ok(());
+    }
+    let n = s.agents.len();
+    let links = s.network.topology.links(n).map_err(|e| e.within("network.topology"))?;
+    let has_link = |from: usize, to: usize| links.iter().any(|e| e.from == from && e.to == to);
+    for (k, f) in s.faults.iter().enumerate() {
+        f.validate(n, &has_link).map_err(|e| e.within(&format!("faults[{k}]")))?;
     }
     Ok(())
 }

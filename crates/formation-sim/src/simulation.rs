@@ -8,12 +8,14 @@ use formation_core::{Actuation, Message, OwnState, Received, SensedNeighbour, Ve
 
 use crate::SimError;
 use crate::agent::{AgentController, TickRecord};
+use crate::faults::FaultRun;
 use crate::integrate::{DormandPrince, Integrator, IntegratorKind, Rk4};
 use crate::metrics::run_metrics::AgentSample;
 use crate::metrics::{ClosestPair, FormationSample, RunMetrics};
-use crate::network::Network;
+use crate::network::{LinkFaults, Network};
 use crate::plant::{AnyPlant, Plant};
 use crate::record::{AgentFrame, Frame, MetricsFrame, RecordMeta, Recorder};
+use crate::run_event::RunEvent;
 use crate::run_status::RunStatus;
 use crate::scenario::Scenario;
 use crate::spatial::{CellGrid, sense_within};
@@ -86,6 +88,10 @@ pub struct Simulation {
     sampled_step: Option<u64>,
     /// why the run stopped before its end (divergence, a failed log, the caller)
     stopped: Option<RunStatus>,
+    /// the scenario's `[[faults]]` (none: `None`)
+    faults: Option<FaultRun>,
+    /// what happened during the run, for the summary's `events`
+    events: Vec<RunEvent>,
 }
 
 /// The status of a run that stopped at `time` on `error`: a divergence (the plant's envelope
@@ -161,7 +167,11 @@ impl Simulation {
                 m
             })
             .collect();
-        let network = Network::new(&scenario.network, n, seed, &initial).map_err(|e| e.within("network"))?;
+        let mut network = Network::new(&scenario.network, n, seed, &initial).map_err(|e| e.within("network"))?;
+        let faults = FaultRun::new(&scenario);
+        if faults.is_some() {
+            network.set_faults(LinkFaults::new(&scenario.faults, &network.link_pairs(), seed));
+        }
         let world = Disturbances::new(&scenario.disturbance, n, seed).map_err(|e| e.within("disturbance"))?;
         let settings = &scenario.simulation;
         let integrator = integrator_of(settings, x.len());
@@ -212,6 +222,8 @@ impl Simulation {
             nearest_step: None,
             sampled_step: None,
             stopped: None,
+            faults,
+            events: Vec::new(),
         })
     }
 
@@ -299,12 +311,11 @@ impl Simulation {
         self.broadcast(t);
         self.network.receive(t, i, &mut self.received);
         self.sense_neighbours(i);
-        Some(AgentObservation {
-            time: t,
-            own: self.own[i],
-            received: self.received.clone(),
-            sensed: self.sensed.clone(),
-        })
+        let mut own = self.own[i];
+        if let Some(f) = &self.faults {
+            f.readings().corrupt(i, t, self.step, &mut own, &mut self.received);
+        }
+        Some(AgentObservation { time: t, own, received: self.received.clone(), sensed: self.sensed.clone() })
     }
 
     /// Whether sensing goes through the cell grid (on by default from
@@ -346,6 +357,9 @@ impl Simulation {
             if let Some(i) = c.iter().position(|a| !a.as_vec3().iter().all(|x| x.is_finite())) {
                 return Err(SimError::Commands(format!("the command of agent {i} is not finite")));
             }
+        }
+        if let Some(f) = &mut self.faults {
+            f.advance(t, self.step, &self.network, &mut self.events);
         }
         self.broadcast(t);
         match commands {
@@ -396,6 +410,9 @@ impl Simulation {
         }
         if let Some(i) = residuals.iter().position(|a| !all_finite(a)) {
             return Err(SimError::Commands(format!("the residual of agent {i} is not finite")));
+        }
+        if let Some(f) = &mut self.faults {
+            f.advance(t, self.step, &self.network, &mut self.events);
         }
         self.broadcast(t);
         self.sense_world(t);
@@ -508,8 +525,13 @@ impl Simulation {
         );
         summary.run_id = crate::run_id::run_id(&self.scenario, &self.source);
         summary.safety = crate::safety::SafetySummary::of(self.controllers.iter().filter_map(|c| c.safety()));
+        if let Some(f) = &mut self.faults {
+            f.close(self.step as f64 * self.dt, &self.network, &mut self.events);
+        }
+        summary.events = std::mem::take(&mut self.events);
         let status = self.status();
-        Ok(self.extensions.iter().fold(summary, |s, e| e.summarise(&self.scenario, s)).with_status(status))
+        let summary = self.extensions.iter().fold(summary, |s, e| e.summarise(&self.scenario, s));
+        Ok(summary.with_events_in_order().with_status(status))
     }
 
     /// What each drone's safety filter did so far (empty without `[safety]`).

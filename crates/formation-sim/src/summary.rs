@@ -7,6 +7,7 @@ use crate::claims::{ClaimResult, Verdict};
 use crate::integrate::IntegrationStats;
 use crate::metrics::{RunMetrics, RunMetricsSummary};
 use crate::network::NetworkStats;
+use crate::run_event::RunEvent;
 pub use crate::run_status::{RunState, RunStatus};
 use crate::scenario::Scenario;
 
@@ -59,6 +60,10 @@ pub struct Summary {
     /// P2: the load, its cables (tensions, slack events) and the envelopes
     #[serde(skip_serializing_if = "Option::is_none")]
     pub payload: Option<crate::metrics::PayloadSummary>,
+    /// what happened during the run, in time order: fault windows, non-finite readings,
+    /// drones entering obstacles (left out when nothing did)
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub events: Vec<RunEvent>,
 }
 
 impl Summary {
@@ -95,6 +100,7 @@ impl Summary {
             fencing: None,
             safety: None,
             payload: None,
+            events: Vec::new(),
         };
         summary.judge();
         summary
@@ -153,6 +159,35 @@ impl Summary {
             }
         }
         self.judge();
+    }
+
+    /// Adds the entries of drones into obstacles (`obstacle_entry` events, one per entry,
+    /// with the stay's deepest penetration) and names them in the obstacle claims' `note`.
+    pub fn with_obstacle_entries(mut self, entries: &[RunEvent]) -> Self {
+        if entries.is_empty() {
+            return self;
+        }
+        let deepest = entries.iter().filter_map(|e| e.depth).fold(0.0, f64::max);
+        let first = &entries[0];
+        let note = format!(
+            "{} entr{} into obstacles, the first at t = {:.3} s (agent {}, obstacle {}), deepest {deepest:.3} m",
+            entries.len(),
+            if entries.len() == 1 { "y" } else { "ies" },
+            first.time,
+            first.agent.unwrap_or(0),
+            first.obstacle.unwrap_or(0),
+        );
+        for c in self.claims.iter_mut().filter(|c| c.metric == crate::claims::ClaimMetric::MinObstacleClearance) {
+            c.note = Some(note.clone());
+        }
+        self.events.extend_from_slice(entries);
+        self
+    }
+
+    /// The events sorted by time (stably: those of one instant keep their order).
+    pub fn with_events_in_order(mut self) -> Self {
+        self.events.sort_by(|a, b| a.time.total_cmp(&b.time));
+        self
     }
 
     /// Pretty JSON.

@@ -11,6 +11,7 @@ use super::config::NetworkConfig;
 use super::delay::RealisedDelay;
 use super::history::{BroadcastHistory, Read};
 use super::link::Link;
+use super::link_faults::{LinkFault, LinkFaults};
 use crate::ConfigError;
 
 /// Extra history slots beyond `history / message_period`: the sample just before the oldest
@@ -69,6 +70,8 @@ pub struct Network {
     /// largest age `t - stamp` of a broadcast a receiver read, as `f64` bits (>= 0, so the
     /// bit order is the number order); atomic so `receive` can take `&self`
     max_age_bits: AtomicU64,
+    /// the `[[faults]]` on the links, aligned with `links` (empty: none)
+    faults: LinkFaults,
 }
 
 /// One link as metrics see it.
@@ -185,7 +188,23 @@ impl Network {
             broadcasts: 0,
             last_broadcast: f64::NEG_INFINITY,
             max_age_bits: AtomicU64::new(0.0f64.to_bits()),
+            faults: LinkFaults::default(),
         })
+    }
+
+    /// Every link as `(sender, receiver)`, in the order [`LinkFaults::new`] takes them.
+    pub fn link_pairs(&self) -> Vec<(usize, usize)> {
+        self.links.iter().map(|l| (l.from, l.to)).collect()
+    }
+
+    /// Sets the link faults of the run (built over [`Network::link_pairs`]).
+    pub fn set_faults(&mut self, faults: LinkFaults) {
+        self.faults = faults;
+    }
+
+    /// The link faults of the run.
+    pub fn faults(&self) -> &LinkFaults {
+        &self.faults
     }
 
     /// Every agent `j` offers `messages[j]` at time `t` [s]; called at each control instant.
@@ -215,6 +234,9 @@ impl Network {
         let parallel = self.senders.senders() >= PARALLEL_MIN_AGENTS;
         self.senders.push_all(t, messages, parallel);
         let (senders, loss) = (&self.senders, self.loss);
+        if !self.faults.is_empty() {
+            return self.transmit_with_faults(t, parallel);
+        }
         let transmit = |link: &mut Link| {
             if let (true, Some(seq)) = (senders.fresh(link.from), senders.last_seq(link.from)) {
                 link.transmit(seq, loss);
@@ -224,6 +246,24 @@ impl Network {
             self.links.par_iter_mut().with_min_len(PER_TASK).for_each(transmit);
         } else {
             self.links.iter_mut().for_each(transmit);
+        }
+    }
+
+    /// The transmission of the broadcast at `t` on every link, each dropped when one of the
+    /// link's faults drops it (every fault draws, in its own stream, whatever the others do).
+    fn transmit_with_faults(&mut self, t: f64, parallel: bool) {
+        let (senders, loss) = (&self.senders, self.loss);
+        let transmit = |(link, faults): (&mut Link, &mut Vec<LinkFault>)| {
+            if let (true, Some(seq)) = (senders.fresh(link.from), senders.last_seq(link.from)) {
+                let dropped = faults.iter_mut().fold(false, |d, f| f.drops(t) | d);
+                link.transmit_unless(seq, loss, dropped);
+            }
+        };
+        let per_link = &mut self.faults.per_link;
+        if parallel {
+            self.links.par_iter_mut().zip(per_link.par_iter_mut()).with_min_len(PER_TASK).for_each(transmit);
+        } else {
+            self.links.iter_mut().zip(per_link.iter_mut()).for_each(transmit);
         }
     }
 

@@ -44,13 +44,20 @@ impl Link {
     /// A certain outcome (`loss <= 0` or `>= 1`) draws nothing: the draw could not change
     /// it, and the stream serves only this link's losses, whose probability is fixed.
     pub(crate) fn transmit(&mut self, seq: u64, loss: f64) {
-        let delivered = if loss <= 0.0 {
+        self.transmit_unless(seq, loss, false);
+    }
+
+    /// [`Link::transmit`], the broadcast then dropped when `dropped` (a link fault): the
+    /// loss draw is made either way, so a fault does not shift this link's loss stream.
+    pub(crate) fn transmit_unless(&mut self, seq: u64, loss: f64, dropped: bool) {
+        let through = if loss <= 0.0 {
             true
         } else if loss >= 1.0 {
             false
         } else {
             !self.rng.bernoulli(loss)
         };
+        let delivered = through && !dropped;
         let pos = (seq & (self.slots() - 1)) as usize;
         let (w, b) = (pos / 64, pos % 64);
         if delivered {

@@ -5,6 +5,7 @@ use serde::{Deserialize, Serialize};
 use super::claim_config::ClaimConfig;
 use super::compare_config::CompareConfig;
 use super::disturbance_config::DisturbanceConfig;
+use super::fault_config::FaultConfig;
 use super::network_config::NetworkConfig;
 use super::obstacle_config::ObstacleConfig;
 use super::safety_config::SafetyConfig;
@@ -57,4 +58,7 @@ pub struct Scenario {
     /// the CBF safety filter around every drone's controller (docs/safety.md)
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub safety: Option<SafetyConfig>,
+    /// drone dropouts, link cuts, loss bursts, noisy or broken readings (`[[faults]]`, docs/faults.md)
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub faults: Vec<FaultConfig>,
 }

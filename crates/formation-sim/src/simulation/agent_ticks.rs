@@ -13,6 +13,7 @@ use rayon::prelude::*;
 use super::Simulation;
 use super::swarm_phases::NO_NEAREST;
 use crate::agent::{AgentController, TickRecord};
+use crate::faults::FaultRun;
 use crate::metrics::run_metrics::AgentSample;
 use crate::network::Network;
 use crate::plant::swarm::AtInstant;
@@ -89,6 +90,10 @@ struct StepInputs<'a> {
     leader: Option<&'a LeaderConfig>,
     /// per drone, what it senses of the world extensions (empty: nothing)
     readings: &'a [AgentReadings],
+    /// the scenario's faults, when it has any
+    faults: Option<&'a FaultRun>,
+    /// the control step
+    step: u64,
     view: AgentView<'a>,
 }
 
@@ -164,9 +169,13 @@ impl StepInputs<'_> {
         sense_within(self.grid, view.positions, view.velocities, i, self.range, &mut s.sensed, &mut s.near);
         *a.nearest = nearest_above(i, &s.sensed);
         let readings = self.readings.get(i);
+        let mut own = self.own[i];
+        if let Some(f) = self.faults {
+            f.readings().corrupt(i, t, self.step, &mut own, &mut s.received);
+        }
         let observation = Observation {
             time: t,
-            own: self.own[i],
+            own,
             received: &s.received,
             sensed: &s.sensed,
             obstacles: readings.map_or(&[][..], |r| &r.obstacles),
@@ -181,8 +190,10 @@ impl StepInputs<'_> {
             a.controller.tick(&observation, self.dt, a.tick);
             Duration::ZERO
         };
-        if let Some(u) = a.tick.actuation {
-            *a.input = u;
+        match (a.tick.actuation, self.faults) {
+            (Some(u), Some(f)) => f.dropouts().apply(i, t, u, a.input),
+            (Some(u), None) => *a.input = u,
+            (None, _) => {}
         }
         *a.sample = view.sample(i, a.input, a.tick, *a.estimate, a.truth);
         spent
@@ -221,7 +232,7 @@ impl Simulation {
     fn tick_parts(&mut self, t: f64) -> (StepInputs<'_>, AgentColumns<'_>) {
         let Self { controllers, ticks, inputs, estimates, nearest, truths, samples, .. } = self;
         let columns = AgentColumns { controllers, ticks, inputs, estimates, nearest, truths, samples };
-        let Self { network, grid, use_index, own, sensing_range, dt, scenario, readings, .. } = self;
+        let Self { network, grid, use_index, own, sensing_range, dt, scenario, readings, faults, step, .. } = self;
         let Self { plant, x, world, positions, velocities, .. } = self;
         let step = StepInputs {
             dt: *dt,
@@ -231,6 +242,8 @@ impl Simulation {
             range: *sensing_range,
             leader: scenario.leader.as_ref(),
             readings,
+            faults: faults.as_ref(),
+            step: *step,
             view: AgentView { t, plant, x, world: AtInstant::new(world, t), positions, velocities },
         };
         (step, columns)

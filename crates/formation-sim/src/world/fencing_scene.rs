@@ -10,6 +10,7 @@ use super::{ObstacleConfig, Obstacles, TargetConfig};
 use crate::ConfigError;
 use crate::agent::TickRecord;
 use crate::metrics::{FencingBounds, FencingMetrics, FencingStep};
+use crate::run_event::RunEvent;
 use crate::scenario::Scenario;
 use crate::summary::Summary;
 
@@ -21,6 +22,11 @@ pub struct FencingScene {
     range: f64,
     readings: Vec<ObstacleReading<f64>>,
     clearances: Vec<f64>,
+    /// per drone and obstacle (`i * obstacles + k`), the index in `entries` of the stay
+    /// the drone's centre is in now
+    inside: Vec<Option<usize>>,
+    /// every entry of a drone's centre into an obstacle (`obstacle_entry` events)
+    entries: Vec<RunEvent>,
     estimates: Vec<Option<(Vec3<f64>, Vec3<f64>)>>,
     metrics: FencingMetrics,
 }
@@ -35,12 +41,15 @@ impl FencingScene {
         bounds: FencingBounds,
     ) -> Result<Self, ConfigError> {
         let obstacles = Obstacles::new(obstacles).map_err(|e| e.within("obstacles"))?;
+        let count = obstacles.len();
         Ok(Self {
             target,
             obstacles,
             range: bounds.sensing_range,
             readings: Vec::new(),
             clearances: vec![f64::INFINITY; n],
+            inside: vec![None; n * count],
+            entries: Vec::new(),
             estimates: vec![None; n],
             metrics: FencingMetrics::new(n, bounds),
         })
@@ -62,8 +71,13 @@ impl FencingScene {
         inputs: &[Actuation<f64>],
     ) {
         for (i, p) in positions.iter().enumerate() {
-            self.clearances[i] =
-                (0..self.obstacles.len()).map(|k| self.obstacles.signed_distance(k, p)).fold(f64::INFINITY, f64::min);
+            let mut clearance = f64::INFINITY;
+            for k in 0..self.obstacles.len() {
+                let d = self.obstacles.signed_distance(k, p);
+                clearance = clearance.min(d);
+                self.watch_entry(t, i, k, d);
+            }
+            self.clearances[i] = clearance;
             let term =
                 |name: &str| ticks[i].names.iter().position(|n| *n == name).map(|k| Vec3::from(ticks[i].terms[k]));
             self.estimates[i] = term("target_velocity_estimate").zip(term("target_acceleration_estimate"));
@@ -78,6 +92,31 @@ impl FencingScene {
             clearances: &self.clearances,
             inputs,
         });
+    }
+
+    /// Opens, deepens or closes drone `i`'s stay inside obstacle `k` at `t`, its centre at
+    /// signed distance `d` [m] from the surface (negative: inside).
+    fn watch_entry(&mut self, t: f64, i: usize, k: usize, d: f64) {
+        let slot = &mut self.inside[i * self.obstacles.len() + k];
+        match (*slot, d < 0.0) {
+            (None, true) => {
+                let mut e = RunEvent::at(t, "obstacle_entry");
+                (e.agent, e.obstacle, e.depth) = (Some(i), Some(k), Some(-d));
+                *slot = Some(self.entries.len());
+                self.entries.push(e);
+            }
+            (Some(at), true) => {
+                let depth = &mut self.entries[at].depth;
+                *depth = depth.map(|x| x.max(-d));
+            }
+            (Some(_), false) => *slot = None,
+            (None, false) => {}
+        }
+    }
+
+    /// Every entry of a drone's centre into an obstacle so far.
+    pub fn obstacle_entries(&self) -> &[RunEvent] {
+        &self.entries
     }
 
     /// The metrics so far.
@@ -116,7 +155,7 @@ impl WorldExtension for FencingScene {
     }
 
     fn summarise(&self, scenario: &Scenario, summary: Summary) -> Summary {
-        summary.with_fencing(scenario, self.metrics())
+        summary.with_fencing(scenario, self.metrics()).with_obstacle_entries(&self.entries)
     }
 
     fn as_any(&self) -> &dyn Any {
