@@ -66,6 +66,8 @@ fn refused(name: &str, family: &str) -> Option<&'static str> {
         "quarter turn" | "odd turn" | "relabel" if name == "p0_collision_free_formation_turbulence" => {
             Some("disturbance.wind.turbulence")
         }
+        // loss bursts are drawn per link index from the seed: relabelled links draw another realisation
+        "relabel" if name == "p0_burst_loss" => Some("faults"),
         _ => None,
     }
 }

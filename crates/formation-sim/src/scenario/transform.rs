@@ -13,6 +13,7 @@ use nalgebra::{Rotation3, UnitQuaternion};
 
 use super::agent_selector::AgentSelector;
 use super::disturbance_config::ForceDisturbance;
+use super::fault_config::FaultConfig;
 use super::topology_config::{Edge, TopologyConfig};
 use super::vector_profile::VectorProfile;
 use super::{ControllerConfig, PlantConfig, Scenario};
@@ -202,6 +203,12 @@ impl Scenario {
                 "Dryden turbulence is drawn per inertial axis from the seed: a turned world draws another realisation (the same statistics)",
             ));
         }
+        if self.faults.iter().any(|f| matches!(f, FaultConfig::SensorNoise { .. } | FaultConfig::Outliers { .. })) {
+            return Err(refuse(
+                "faults",
+                "sensor noise and outliers are drawn per inertial axis from the seed: a turned world draws another realisation (the same statistics)",
+            ));
+        }
         if let Some(t) = &mut s.target {
             t.position = turn.vector(t.position);
             t.velocity = turn.vector(t.velocity);
@@ -289,6 +296,7 @@ impl Scenario {
         if let Some(l) = &mut s.leader {
             l.pinned.iter_mut().for_each(|i| *i = new_of[*i]);
         }
+        relabel_faults(&mut s.faults, &new_of)?;
         relabel_controller(&mut s.controller, order)?;
         if let Some(c) = &mut s.compare {
             for v in &mut c.variants {
@@ -300,6 +308,28 @@ impl Scenario {
 }
 
 /// Per-drone lists inside a controller follow the new order.
+fn relabel_faults(faults: &mut [FaultConfig], new_of: &[usize]) -> Result<(), TransformError> {
+    let relabel = |agents: &mut AgentSelector| {
+        if let AgentSelector::List(list) = agents {
+            list.iter_mut().for_each(|i| *i = new_of[*i]);
+        }
+    };
+    for f in faults {
+        match f {
+            FaultConfig::Dropout { agent, .. } => *agent = new_of[*agent],
+            FaultConfig::LinkCut { link, .. } => *link = [new_of[link[0]], new_of[link[1]]],
+            FaultConfig::NonFinite { agents, .. } => relabel(agents),
+            _ => {
+                return Err(refuse(
+                    "faults",
+                    "random faults draw per drone or per link index: relabelled drones draw other realisations",
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
 fn relabel_controller(c: &mut ControllerConfig, order: &[usize]) -> Result<(), TransformError> {
     let reference = match c {
         ControllerConfig::CascadePid(p) => &mut p.reference,
