@@ -247,9 +247,12 @@ fn per_link_loss_falls_on_the_listed_link_only() {
     }
 }
 
+/// Drone 0's own state and one received message, as a reading fault leaves them.
+type Reading = (OwnState<f64>, Message<f64>);
+
 /// Drone 0's own state and one received message after `text`'s reading faults at every
 /// step of `steps` (all readings zero before).
-fn corrupted(text: &str, steps: u64) -> Vec<(OwnState<f64>, Message<f64>)> {
+fn corrupted(text: &str, steps: u64) -> Vec<Reading> {
     let readings = ReadingFaults::new(&faults(text), 3, 0.01);
     (0..steps)
         .map(|k| {
@@ -266,7 +269,7 @@ fn sensor_noise_has_the_asked_standard_deviation_where_asked() {
     let text = "[[faults]]\nkind = \"sensor_noise\"\nposition_sigma = 2.0\nvelocity_sigma = 0.5\n";
     let samples = corrupted(text, 20_000);
     let n = (3 * samples.len()) as f64;
-    let moments = |pick: &dyn Fn(&(OwnState<f64>, Message<f64>)) -> Vec3<f64>| {
+    let moments = |pick: &dyn Fn(&Reading) -> Vec3<f64>| {
         let (sum, sq) = samples.iter().map(pick).fold((0.0, 0.0), |(s, q), v| (s + v.sum(), q + v.norm_squared()));
         (sum / n, (sq / n).sqrt())
     };
