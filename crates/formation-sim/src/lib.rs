@@ -18,6 +18,8 @@ pub mod comparison;
 pub mod config_error;
 pub mod dmpc;
 pub mod error;
+pub mod fault_streams;
+pub mod fault_window;
 pub mod faults;
 pub mod firmware_link;
 pub mod gust;

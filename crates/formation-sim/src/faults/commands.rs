@@ -4,7 +4,7 @@
 
 use formation_core::{Actuation, Vec3};
 
-use super::window::Window;
+use crate::fault_window::Window;
 use crate::scenario::fault_config::{DropoutMode, FaultConfig, HeldCommand};
 
 /// One controller dropout.

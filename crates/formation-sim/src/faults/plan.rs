@@ -4,7 +4,7 @@
 
 use super::commands::ControllerDropouts;
 use super::readings::ReadingFaults;
-use super::window::Window;
+use crate::fault_window::Window;
 use crate::network::Network;
 use crate::run_event::RunEvent;
 use crate::scenario::Scenario;

@@ -1,14 +1,14 @@
 //! The reading faults: Gaussian noise, outliers and non-finite numbers on a drone's own
 //! state and on the messages it receives, applied between the network's delivery and the
 //! controller's tick. Each draws from its own stream per (fault, drone, step)
-//! ([`super::streams::reading_rng`]), so the ticks may run in any order or in parallel.
+//! ([`crate::fault_streams::reading_rng`]), so the ticks may run in any order or in parallel.
 
 use core::sync::atomic::{AtomicU64, Ordering};
 
 use formation_core::{OwnState, Received, Vec3};
 
-use super::streams::reading_rng;
-use super::window::{Window, step_at_or_after};
+use crate::fault_streams::reading_rng;
+use crate::fault_window::{Window, step_at_or_after};
 use crate::rng::Rng;
 use crate::scenario::agent_selector::AgentSelector;
 use crate::scenario::fault_config::{FaultConfig, Reading};

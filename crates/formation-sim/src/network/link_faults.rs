@@ -1,10 +1,10 @@
 //! The link faults of `[[faults]]` as the network draws them, message by message: a silent
 //! drone's out-links and a cut link carry nothing in their window; Gilbert-Elliott bursts
-//! and per-link loss drop messages from their own streams (`faults::streams::link_rng`),
+//! and per-link loss drop messages from their own streams (`fault_streams::link_rng`),
 //! on top of, and without touching, the `[network]` loss draws.
 
-use crate::faults::streams::link_rng;
-use crate::faults::window::Window;
+use crate::fault_streams::link_rng;
+use crate::fault_window::Window;
 use crate::rng::Rng;
 use crate::scenario::fault_config::{DropoutMode, FaultConfig};
 
