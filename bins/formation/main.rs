@@ -7,6 +7,7 @@ use std::time::{Duration, Instant};
 use anyhow::{Context, Result, bail};
 use clap::{Parser, Subcommand};
 use formation_sim::claims::{ClaimResult, Expected, Verdict};
+use formation_sim::record::LogEncoding;
 use formation_sim::{RunOptions, Scenario, SimError, Simulation, Summary, firmware_link};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
@@ -59,6 +60,9 @@ enum Command {
         /// also write `report.html`: the claims and the run's figures on one page
         #[arg(long, conflicts_with = "no_log")]
         report: bool,
+        /// how the log encodes its messages: `protobuf` (smaller, faster) or `json` (text)
+        #[arg(long, value_name = "protobuf|json", default_value = "protobuf", value_parser = parse_log_encoding)]
+        log_encoding: LogEncoding,
         /// serve every drone's P0 tick from the f32 firmware image: `qemu` (emulated
         /// Cortex-M4F, docs/embedded.md) or `host-f32` (the same frame server in-process)
         #[arg(long, value_name = "qemu|host-f32")]
@@ -161,8 +165,8 @@ fn main() -> ExitCode {
 
 fn run_cli(cli: Cli) -> Result<ExitCode> {
     match cli.command {
-        Command::Run { file, out, seed, duration, strict, no_log, report, firmware } => {
-            run(&file, out, seed, duration, RunFlags { strict, no_log, report, firmware })
+        Command::Run { file, out, seed, duration, strict, no_log, report, log_encoding, firmware } => {
+            run(&file, out, seed, duration, RunFlags { strict, no_log, report, log_encoding, firmware })
         }
         Command::Report { log, out } => {
             let out = out.unwrap_or_else(|| log.with_file_name("report.html"));
@@ -324,11 +328,21 @@ fn load(file: &Path, seed: Option<u64>, duration: Option<f64>) -> Result<Scenari
     })
 }
 
+/// `--log-encoding`: `protobuf` or `json`.
+fn parse_log_encoding(text: &str) -> Result<LogEncoding, String> {
+    match text {
+        "protobuf" => Ok(LogEncoding::Protobuf),
+        "json" => Ok(LogEncoding::Json),
+        other => Err(format!("`{other}` is not a log encoding: protobuf or json")),
+    }
+}
+
 /// The switches of `formation run`.
 struct RunFlags {
     strict: bool,
     no_log: bool,
     report: bool,
+    log_encoding: LogEncoding,
     firmware: Option<String>,
 }
 
@@ -339,7 +353,7 @@ fn run(
     duration: Option<f64>,
     flags: RunFlags,
 ) -> Result<ExitCode> {
-    let RunFlags { strict, no_log, report, firmware } = flags;
+    let RunFlags { strict, no_log, report, log_encoding, firmware } = flags;
     let scenario = load(file, seed, duration)?;
     let out = out.unwrap_or_else(|| PathBuf::from("out").join(&scenario.name));
     std::fs::create_dir_all(&out).with_context(|| format!("{}: cannot create the output folder", out.display()))?;
@@ -348,6 +362,7 @@ fn run(
     let name = scenario.name.clone();
     let options = RunOptions { log: log.clone() };
     let mut sim = firmware_link::simulation(scenario, &file.display().to_string(), options, firmware.as_deref())?;
+    sim.set_log_encoding(log_encoding);
     // the claims need only the series' folds: memory stays flat on long runs
     sim.keep_series(false);
     let stop = interrupt::Interrupt::install().context("cannot install the SIGINT/SIGTERM handlers")?;

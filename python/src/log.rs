@@ -1,5 +1,6 @@
 //! `formation.read_log`: a recorded MCAP back into numpy arrays, read by the Rust `mcap`
-//! crate (no Python dependency).
+//! crate (no Python dependency); protobuf and JSON logs alike, through the JSON value of each
+//! message.
 
 use std::path::PathBuf;
 
@@ -70,8 +71,8 @@ fn read(path: &PathBuf) -> Result<Log, String> {
         if !matches!(topic, "/swarm/state" | "/metrics" | "/meta" | "/payload") {
             continue;
         }
-        let value: Value = serde_json::from_slice(&message.data)
-            .map_err(|e| format!("{where_}: {topic} at {} ns is not JSON: {e}", message.log_time))?;
+        let value: Value = formation_sim::record::message_json(&message)
+            .map_err(|e| format!("{where_}: {topic} at {} ns: {e}", message.log_time))?;
         let bad = |what: &str| format!("{where_}: {topic} at {} ns: {what}", message.log_time);
         match topic {
             "/meta" => log.meta = Some(value.to_string()),

@@ -1,5 +1,9 @@
 """Reads a recording of formation-sim with the Python `mcap` reader (the one users script with).
 
+Protobuf logs (the default) are decoded with the `protobuf` package from the FileDescriptorSet
+in each schema record, as Foxglove does, then put in the shape of the JSON encoding
+(`formation run --log-encoding json`) so that one set of checks covers both.
+
 The recording to check is named by the environment variable FORMATION_TEST_LOG; the test fails
 (it does not skip) when it is unset, so a CI that forgot to make one cannot pass on nothing.
 
@@ -11,6 +15,7 @@ import math
 import os
 
 import pytest
+from google.protobuf import descriptor_pb2, descriptor_pool, message_factory
 from mcap.reader import make_reader
 
 EXPECTED_CHANNELS = {
@@ -36,6 +41,69 @@ def decode(data):
     return json.loads(data, parse_constant=_refuse_constant)
 
 
+def protobuf_class(schema):
+    """The message class of an MCAP protobuf schema record (a FileDescriptorSet)."""
+    files = descriptor_pb2.FileDescriptorSet.FromString(schema.data)
+    pool = descriptor_pool.DescriptorPool()
+    for file in files.file:
+        pool.Add(file)
+    return message_factory.GetMessageClass(pool.FindMessageTypeByName(schema.name))
+
+
+# formation.Metrics scalars the JSON encoding leaves out when they are not finite
+FINITE_OR_ABSENT = {"min_distance", "sync_error", "formation_error"}
+
+
+def json_shape(message):
+    """A protobuf message as the JSON encoding writes it: non-finite numbers None,
+    formation.Vec3 as [x, y, z], Timestamp/Duration as {sec, nsec}, terms as {name: rows}."""
+    name = message.DESCRIPTOR.full_name
+    if name == "formation.Vec3":
+        return [number(message.x), number(message.y), number(message.z)]
+    if name in ("google.protobuf.Timestamp", "google.protobuf.Duration"):
+        return {"sec": message.seconds, "nsec": message.nanos}
+    out = {}
+    for field in message.DESCRIPTOR.fields:
+        value = getattr(message, field.name)
+        if field.type == field.TYPE_MESSAGE:
+            if is_repeated(field):
+                out[field.name] = [json_shape(v) for v in value]
+            elif message.HasField(field.name):
+                out[field.name] = json_shape(value)
+        elif is_repeated(field):
+            out[field.name] = [number(v) for v in value]
+        elif name == "formation.Metrics" and field.name in FINITE_OR_ABSENT:
+            if math.isfinite(value):
+                out[field.name] = value
+        else:
+            out[field.name] = number(value)
+    if name == "formation.SwarmState":
+        out["terms"] = {t["name"]: t["rows"] for t in out["terms"]}
+        flags = out.pop("has_disturbance_estimate")
+        out["disturbance_estimates"] = [r if has else None for r, has in zip(out["disturbance_estimates"], flags)]
+    return out
+
+
+def is_repeated(field):
+    """`repeated` (protobuf 6.31 and later say it with `is_repeated`, earlier ones with `label`)."""
+    if hasattr(field, "is_repeated"):
+        return field.is_repeated
+    return field.label == field.LABEL_REPEATED
+
+
+def number(x):
+    return None if isinstance(x, float) and not math.isfinite(x) else x
+
+
+def decoder(schema, channel):
+    """The function turning a message of `channel` into its JSON shape."""
+    if channel.message_encoding == "json":
+        return decode
+    assert channel.message_encoding == "protobuf", channel.message_encoding
+    cls = protobuf_class(schema)
+    return lambda data: json_shape(cls.FromString(data))
+
+
 @pytest.fixture(scope="module")
 def log():
     path = os.environ.get("FORMATION_TEST_LOG")
@@ -54,11 +122,12 @@ def log():
             (channel.topic, schema, channel, message)
             for schema, channel, message in reader.iter_messages(log_time_order=False)
         ]
-    return {"summary": summary, "metadata": metadata, "messages": messages}
+    decoders = {c.id: decoder(summary.schemas[c.schema_id], c) for c in summary.channels.values()}
+    return {"summary": summary, "metadata": metadata, "messages": messages, "decoders": decoders}
 
 
 def by_topic(log, topic):
-    return [(m, decode(m.data)) for t, _, _, m in log["messages"] if t == topic]
+    return [(m, log["decoders"][c.id](m.data)) for t, _, c, m in log["messages"] if t == topic]
 
 
 def meta(log):
@@ -122,12 +191,22 @@ def test_four_channels_with_schema_names_and_encodings(log):
     schemas = log["summary"].schemas
     found = {c.topic: (schemas[c.schema_id].name, schemas[c.schema_id].encoding, c.message_encoding) for c in channels}
     optional = {t: found.pop(t) for t in list(found) if t in OPTIONAL_CHANNELS}
-    assert found == {topic: (name, "jsonschema", "json") for topic, name in EXPECTED_CHANNELS.items()}
-    assert optional == {t: (OPTIONAL_CHANNELS[t], "jsonschema", "json") for t in optional}
+    encodings = {(schema, message) for _, schema, message in found.values()}
+    assert encodings in ({("jsonschema", "json")}, {("protobuf", "protobuf")}), encodings
+    [(schema_encoding, message_encoding)] = encodings
+    expected = (schema_encoding, message_encoding)
+    assert found == {topic: (name, *expected) for topic, name in EXPECTED_CHANNELS.items()}
+    assert optional == {t: (OPTIONAL_CHANNELS[t], *expected) for t in optional}
 
 
-def test_schemas_are_json_schemas_foxglove_can_parse(log):
+def test_schemas_are_json_schemas_foxglove_can_parse_or_protobuf_descriptors(log):
     for schema in log["summary"].schemas.values():
+        if schema.encoding == "protobuf":
+            # the whole message is described, down to every type it refers to
+            fields = {f.name: f.number for f in protobuf_class(schema).DESCRIPTOR.fields}
+            if schema.name == "foxglove.SceneUpdate":
+                assert fields == {"deletions": 1, "entities": 2}
+            continue
         text = decode(schema.data)
         assert text["title"] == schema.name
         assert foxglove_parse_problem(text) is None, (schema.name, foxglove_parse_problem(text))

@@ -1,6 +1,10 @@
 //! Recording a run to MCAP, for Foxglove's 3D view and for the Python `mcap` reader.
 //!
-//! Every channel is JSON (`message_encoding` `json`) with a JSON Schema (`jsonschema`):
+//! Every channel is protobuf (`message_encoding` `protobuf`, schemas of encoding `protobuf`
+//! holding a FileDescriptorSet: Foxglove's `foxglove.SceneUpdate` from
+//! `record/proto/foxglove/SceneUpdate.proto`, the others from `record/proto/formation.proto`),
+//! or, with [`LogEncoding::Json`], JSON with JSON Schemas (`json`, `jsonschema`). Readers
+//! take both: [`message_json`] turns a message of either encoding into the JSON value.
 //!
 //! | topic | schema | per frame |
 //! | --- | --- | --- |
@@ -10,13 +14,13 @@
 //! | `/meta` | `formation.Meta` | once, at t = 0: the [`RecordMeta`] (also the metadata record `formation`) |
 //! | `/payload` | `formation.Payload` | P2 only (a slung load): load state and reference, cable tensions and slack flags, the parts of the true disturbance |
 //!
-//! Log and publish times are the simulation time in nanoseconds. The file has zstd chunks
-//! (the mcap crate's default), message indexes and a summary section.
+//! Log and publish times are the simulation time in nanoseconds. The file has lz4 chunks
+//! (docs/performance.md says why), message indexes and a summary section.
 //!
 //! **Determinism**: identical inputs give byte-identical files: no wall-clock time, a fixed
-//! library string, JSON from structs in declaration order, single-threaded compression.
+//! library string, messages from structs in declaration order, single-threaded compression.
 //!
-//! **Non-finite numbers** are never written as invalid JSON: in `/swarm/state` rows and in
+//! **Non-finite numbers** are written as they are in protobuf; never as invalid JSON: in `/swarm/state` rows and in
 //! `/metrics` `disturbance_error` they are `null` (declared nullable in the schemas); the
 //! `/metrics` scalars are left out instead; an agent with a non-finite position has an empty
 //! `/scene` entity. The private `schema` module explains why nullable fields sit under `patternProperties`.
@@ -27,6 +31,8 @@ mod frame;
 mod meta;
 mod metrics;
 mod payload;
+mod proto_json;
+mod protobuf;
 mod reader;
 mod recorder;
 mod schema;
@@ -39,6 +45,9 @@ pub use frame::{AgentFrame, Frame, MetricsFrame};
 pub use meta::{META, METADATA_NAME, RecordMeta};
 pub use metrics::METRICS;
 pub use payload::{PAYLOAD, PayloadFrame};
+pub use proto_json::{message_json, protobuf_to_json};
 pub use reader::{LogMeta, MetricsRow, ReadError, Rows, RunLog};
-pub use recorder::{META_TOPIC, METRICS_TOPIC, PAYLOAD_TOPIC, RecordStats, Recorder, SCENE_TOPIC, SWARM_STATE_TOPIC};
+pub use recorder::{
+    LogEncoding, META_TOPIC, METRICS_TOPIC, PAYLOAD_TOPIC, RecordStats, Recorder, SCENE_TOPIC, SWARM_STATE_TOPIC,
+};
 pub use swarm_state::SWARM_STATE;

@@ -13,7 +13,7 @@ use crate::metrics::run_metrics::AgentSample;
 use crate::metrics::{ClosestPair, FormationSample, RunMetrics};
 use crate::network::Network;
 use crate::plant::{AnyPlant, Plant};
-use crate::record::{AgentFrame, Frame, MetricsFrame, RecordMeta, Recorder};
+use crate::record::{AgentFrame, Frame, LogEncoding, MetricsFrame, RecordMeta, Recorder};
 use crate::run_status::RunStatus;
 use crate::scenario::Scenario;
 use crate::spatial::{CellGrid, sense_within};
@@ -59,6 +59,7 @@ pub struct Simulation {
     truths: Vec<Vec3<f64>>,
     sensing_range: f64,
     log: Option<PathBuf>,
+    log_encoding: LogEncoding,
     recorder: Option<Recorder>,
     last_closest: Option<ClosestPair>,
     formation_samples: Vec<FormationSample>,
@@ -196,6 +197,7 @@ impl Simulation {
             estimates: vec![None; n],
             truths: vec![Vec3::zeros(); n],
             log: options.log,
+            log_encoding: LogEncoding::default(),
             recorder: None,
             last_closest: None,
             formation_samples: Vec::with_capacity(n),
@@ -326,6 +328,11 @@ impl Simulation {
     /// Off, a run's memory stays flat however long it runs; the claims are measured the same.
     pub fn keep_series(&mut self, on: bool) {
         self.metrics.keep_series(on);
+    }
+
+    /// How the MCAP log encodes its messages (protobuf unless set); set it before the first step.
+    pub fn set_log_encoding(&mut self, encoding: LogEncoding) {
+        self.log_encoding = encoding;
     }
 
     /// Advances one control period.
@@ -597,7 +604,7 @@ impl Simulation {
                     .map(|t| t.names.iter().map(|s| s.to_string()).collect())
                     .unwrap_or_default(),
             };
-            self.recorder = Some(Recorder::create(path, &meta)?);
+            self.recorder = Some(Recorder::create_with(path, &meta, self.log_encoding)?);
         }
         let agents = (0..self.controllers.len())
             .map(|i| {

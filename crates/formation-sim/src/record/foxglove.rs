@@ -13,6 +13,7 @@ use nalgebra::{UnitQuaternion, Vector3 as NVector3};
 use serde::Serialize;
 use serde_json::{Value, json};
 
+use super::protobuf::{ProtoMessage, ProtoWriter};
 use super::schema::{array, boolean, integer, number, string};
 use super::{Frame, time::Stamp};
 
@@ -203,6 +204,98 @@ fn velocity_arrow(tail: Vector3, velocity: [f64; 3]) -> Option<ArrowPrimitive> {
         head_diameter: 0.5 * BODY_DIAMETER,
         color: ARROW,
     })
+}
+
+impl ProtoMessage for SceneUpdate {
+    /// `foxglove.SceneUpdate`: `entities` = 2 (no deletions).
+    fn write_fields(&self, w: &mut ProtoWriter<'_>) {
+        for entity in &self.entities {
+            w.message(2, entity);
+        }
+    }
+}
+
+impl ProtoMessage for SceneEntity {
+    /// `foxglove.SceneEntity`: the fields this recorder fills, by Foxglove's numbers.
+    fn write_fields(&self, w: &mut ProtoWriter<'_>) {
+        w.message(1, &self.timestamp);
+        w.string(2, self.frame_id);
+        w.string(3, &self.id);
+        w.message(4, &self.lifetime);
+        w.boolean(5, self.frame_locked);
+        for arrow in &self.arrows {
+            w.message(7, arrow);
+        }
+        for sphere in &self.spheres {
+            w.message(9, sphere);
+        }
+        for text in &self.texts {
+            w.message(13, text);
+        }
+    }
+}
+
+impl ProtoMessage for Vector3 {
+    fn write_fields(&self, w: &mut ProtoWriter<'_>) {
+        w.double(1, self.x);
+        w.double(2, self.y);
+        w.double(3, self.z);
+    }
+}
+
+impl ProtoMessage for Quaternion {
+    fn write_fields(&self, w: &mut ProtoWriter<'_>) {
+        w.double(1, self.x);
+        w.double(2, self.y);
+        w.double(3, self.z);
+        w.double(4, self.w);
+    }
+}
+
+impl ProtoMessage for Pose {
+    fn write_fields(&self, w: &mut ProtoWriter<'_>) {
+        w.message(1, &self.position);
+        w.message(2, &self.orientation);
+    }
+}
+
+impl ProtoMessage for Color {
+    fn write_fields(&self, w: &mut ProtoWriter<'_>) {
+        w.double(1, self.r);
+        w.double(2, self.g);
+        w.double(3, self.b);
+        w.double(4, self.a);
+    }
+}
+
+impl ProtoMessage for SpherePrimitive {
+    fn write_fields(&self, w: &mut ProtoWriter<'_>) {
+        w.message(1, &self.pose);
+        w.message(2, &self.size);
+        w.message(3, &self.color);
+    }
+}
+
+impl ProtoMessage for ArrowPrimitive {
+    fn write_fields(&self, w: &mut ProtoWriter<'_>) {
+        w.message(1, &self.pose);
+        w.double(2, self.shaft_length);
+        w.double(3, self.shaft_diameter);
+        w.double(4, self.head_length);
+        w.double(5, self.head_diameter);
+        w.message(6, &self.color);
+    }
+}
+
+impl ProtoMessage for TextPrimitive {
+    fn write_fields(&self, w: &mut ProtoWriter<'_>) {
+        w.message(1, &self.pose);
+        w.boolean(2, self.billboard);
+        w.double(3, self.font_size);
+        w.boolean(4, self.scale_invariant);
+        w.message(5, &self.color);
+        w.string(6, &self.text);
+    }
 }
 
 /// The JSON Schema of `foxglove.SceneUpdate`, field for field as Foxglove defines it.

@@ -5,6 +5,7 @@ use std::collections::BTreeMap;
 use serde::Serialize;
 use serde_json::{Value, json};
 
+use super::protobuf::{ProtoMessage, ProtoWriter};
 use super::schema::{array, integer, number, object, string};
 
 /// Schema name of the `/meta` channel.
@@ -78,6 +79,24 @@ impl RecordMeta {
         .into_iter()
         .map(|(key, value)| (key.to_string(), value))
         .collect()
+    }
+}
+
+impl ProtoMessage for RecordMeta {
+    /// `formation.Meta` (`proto/formation.proto`).
+    fn write_fields(&self, w: &mut ProtoWriter<'_>) {
+        w.string(1, &self.scenario);
+        w.string(2, &self.source);
+        w.uint(3, self.seed);
+        w.string(4, &self.run_id);
+        w.uint(5, self.agent_count as u64);
+        w.double(6, self.safety_distance);
+        w.string(7, &self.controller);
+        w.double(8, self.command_limit);
+        w.string(9, &self.plant);
+        for name in &self.term_names {
+            w.string(10, name);
+        }
     }
 }
 

@@ -14,6 +14,7 @@ use serde::Serialize;
 use serde_json::{Value, json};
 
 use super::MetricsFrame;
+use super::protobuf::{ProtoMessage, ProtoWriter};
 use super::schema::{array_of_len, integer, number, object_with_optional};
 
 /// Schema name of the `/metrics` channel.
@@ -47,6 +48,19 @@ impl<'a> Metrics<'a> {
             disturbance_error: &metrics.disturbance_error,
             link_count: metrics.link_count,
         }
+    }
+}
+
+impl ProtoMessage for Metrics<'_> {
+    /// `formation.Metrics` (`proto/formation.proto`): a scalar left out of the JSON is NaN.
+    fn write_fields(&self, w: &mut ProtoWriter<'_>) {
+        w.double(1, self.time);
+        w.double(2, self.min_distance.unwrap_or(f64::NAN));
+        w.uints(3, &self.min_pair.map(|i| i as u64));
+        w.double(4, self.sync_error.unwrap_or(f64::NAN));
+        w.double(5, self.formation_error.unwrap_or(f64::NAN));
+        w.doubles(6, self.disturbance_error.iter().copied());
+        w.uint(7, self.link_count as u64);
     }
 }
 

@@ -17,6 +17,7 @@
 use serde::Serialize;
 use serde_json::Value;
 
+use super::protobuf::{ProtoMessage, ProtoWriter};
 use super::schema::{array_of_len, boolean, integer, number, object_with_optional, vec3, vec3_rows};
 
 /// Schema name of the `/payload` channel.
@@ -50,6 +51,30 @@ pub struct PayloadFrame {
     pub fault_forces: Vec<[f64; 3]>,
     /// the downwash force on the load [N]
     pub downwash: [f64; 3],
+}
+
+impl ProtoMessage for PayloadFrame {
+    /// `formation.Payload` (`proto/formation.proto`); no `load_reference` without one.
+    fn write_fields(&self, w: &mut ProtoWriter<'_>) {
+        w.double(1, self.time);
+        w.booleans(2, self.slack.iter().copied());
+        w.uint(3, self.slack_count as u64);
+        w.vec3(4, &self.load_position);
+        w.vec3(5, &self.load_velocity);
+        if let Some(reference) = &self.load_reference {
+            w.vec3(6, reference);
+        }
+        w.doubles(7, self.tensions.iter().copied());
+        w.doubles(8, self.cable_lengths.iter().copied());
+        for force in &self.cable_forces {
+            w.vec3(9, force);
+        }
+        w.vec3(10, &self.wind);
+        for force in &self.fault_forces {
+            w.vec3(11, force);
+        }
+        w.vec3(12, &self.downwash);
+    }
 }
 
 /// The JSON Schema of `formation.Payload` for `cables` cables.

@@ -5,8 +5,10 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
+use serde::de::DeserializeOwned;
 
 use super::PayloadFrame;
+use super::proto_json::{protobuf_to_json, schema_name};
 use super::recorder::{META_TOPIC, METRICS_TOPIC, PAYLOAD_TOPIC, SWARM_STATE_TOPIC};
 
 /// A log that cannot be read back.
@@ -159,6 +161,17 @@ pub struct RunLog {
     pub ends_early: Option<String>,
 }
 
+/// A message of either encoding: JSON as written, protobuf through its JSON value.
+fn parse<T: DeserializeOwned>(message: &mcap::Message<'_>) -> Result<T, String> {
+    match message.channel.message_encoding.as_str() {
+        "protobuf" => {
+            let value = protobuf_to_json(schema_name(message), &message.data)?;
+            serde_json::from_value(value).map_err(|e| e.to_string())
+        }
+        _ => serde_json::from_slice(&message.data).map_err(|e| e.to_string()),
+    }
+}
+
 fn row(v: &[Option<f64>; 3]) -> [f64; 3] {
     v.map(|x| x.unwrap_or(f64::NAN))
 }
@@ -187,16 +200,13 @@ impl RunLog {
                 Err(e) => return Err(fail(format!("damaged MCAP file: {e}"))),
             };
             let topic = message.channel.topic.as_str();
-            let parse_error =
-                |e: serde_json::Error| fail(format!("a `{topic}` message is not what the recorder writes: {e}"));
+            let parse_error = |e: String| fail(format!("a `{topic}` message is not what the recorder writes: {e}"));
             match topic {
-                META_TOPIC => log.meta = Some(serde_json::from_slice(&message.data).map_err(parse_error)?),
-                METRICS_TOPIC => log.metrics.push(serde_json::from_slice(&message.data).map_err(parse_error)?),
-                PAYLOAD_TOPIC => log
-                    .payload
-                    .push(serde_json::from_slice::<PayloadMessage>(&message.data).map_err(parse_error)?.frame()),
+                META_TOPIC => log.meta = Some(parse(&message).map_err(parse_error)?),
+                METRICS_TOPIC => log.metrics.push(parse(&message).map_err(parse_error)?),
+                PAYLOAD_TOPIC => log.payload.push(parse::<PayloadMessage>(&message).map_err(parse_error)?.frame()),
                 SWARM_STATE_TOPIC => {
-                    let s: StateMessage = serde_json::from_slice(&message.data).map_err(parse_error)?;
+                    let s: StateMessage = parse(&message).map_err(parse_error)?;
                     log.times.push(s.time);
                     log.positions.push(s.positions.iter().map(row).collect());
                     log.velocities.push(s.velocities.iter().map(row).collect());

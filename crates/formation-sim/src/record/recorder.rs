@@ -13,6 +13,7 @@ use super::foxglove::{SCENE_UPDATE, scene_update, scene_update_schema};
 use super::meta::{META, METADATA_NAME, meta_schema};
 use super::metrics::{METRICS, Metrics, metrics_schema};
 use super::payload::{PAYLOAD, PayloadFrame, payload_schema};
+use super::protobuf::{ProtoMessage, ProtoWriter};
 use super::schema::to_text;
 use super::swarm_state::{SWARM_STATE, SwarmState, swarm_state_schema};
 use super::time::{Stamp, nanos};
@@ -29,10 +30,48 @@ pub const META_TOPIC: &str = "/meta";
 /// Topic of P2's load and cables (`formation.Payload`), only in runs that carry a load.
 pub const PAYLOAD_TOPIC: &str = "/payload";
 
-/// Message encoding of every channel.
-const MESSAGE_ENCODING: &str = "json";
-/// Schema encoding of every schema.
-const SCHEMA_ENCODING: &str = "jsonschema";
+/// The FileDescriptorSet of `foxglove.SceneUpdate` (`proto/foxglove/SceneUpdate.proto`,
+/// made by `scripts/proto-descriptors`).
+const SCENE_DESCRIPTORS: &[u8] = include_bytes!("proto/foxglove_scene_update.desc");
+/// The FileDescriptorSet of the `formation.*` messages (`proto/formation.proto`).
+const FORMATION_DESCRIPTORS: &[u8] = include_bytes!("proto/formation.desc");
+
+/// Compression of the chunks: lz4 costs a run less than zstd at any level and still
+/// shrinks the chunks by half or more (the measurement is in docs/performance.md).
+const CHUNK_COMPRESSION: mcap::Compression = mcap::Compression::Lz4;
+
+/// How the messages of a log are encoded.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum LogEncoding {
+    /// protobuf with FileDescriptorSet schemas (Foxglove's `foxglove.SceneUpdate` and
+    /// `proto/formation.proto`): small and fast to write
+    #[default]
+    Protobuf,
+    /// JSON with JSON Schemas: readable as text, larger and slower to write
+    Json,
+}
+
+impl LogEncoding {
+    /// The MCAP `message_encoding` of every channel.
+    fn message_encoding(self) -> &'static str {
+        match self {
+            Self::Protobuf => "protobuf",
+            Self::Json => "json",
+        }
+    }
+
+    /// The MCAP `encoding` of every schema.
+    fn schema_encoding(self) -> &'static str {
+        match self {
+            Self::Protobuf => "protobuf",
+            Self::Json => "jsonschema",
+        }
+    }
+}
+
+/// A message the recorder writes, in either encoding.
+trait Message: Serialize + ProtoMessage {}
+impl<T: Serialize + ProtoMessage> Message for T {}
 
 /// Writes a run to an MCAP file: [`create`](Self::create), [`write`](Self::write) every
 /// frame, then [`finish`](Self::finish). Identical inputs give byte-identical files.
@@ -53,6 +92,7 @@ struct Sink {
     path: PathBuf,
     writer: Writer<BufWriter<File>>,
     buffer: Vec<u8>,
+    encoding: LogEncoding,
 }
 
 impl core::fmt::Debug for Recorder {
@@ -81,8 +121,13 @@ pub struct RecordStats {
 
 impl Recorder {
     /// Creates (or truncates) the file at `path` and writes the header, the metadata record
-    /// `formation`, the schemas and the channels.
+    /// `formation`, the schemas and the channels; messages in protobuf.
     pub fn create(path: &Path, meta: &RecordMeta) -> Result<Self, RecordError> {
+        Self::create_with(path, meta, LogEncoding::default())
+    }
+
+    /// Like [`create`](Self::create), with the messages in `encoding`.
+    pub fn create_with(path: &Path, meta: &RecordMeta, encoding: LogEncoding) -> Result<Self, RecordError> {
         if let Some(reason) = meta.problem() {
             return Err(RecordError::InvalidMeta { path: path.to_path_buf(), reason });
         }
@@ -91,8 +136,10 @@ impl Recorder {
             // fixed: no host name, no date; changes only with these crates' versions
             .library(format!("formation-sim/{} {}", env!("CARGO_PKG_VERSION"), mcap::LIBRARY_IDENTIFIER))
             // zstd's multi-threaded output differs from its single-threaded one, and the
-            // default thread count is the machine's: fix it so every machine writes the same bytes
-            .compression_threads(0);
+            // default thread count is the machine's: fix it so every machine writes the same
+            // bytes, should the chunks go back to zstd
+            .compression_threads(0)
+            .compression(Some(CHUNK_COMPRESSION));
         let mcap_error = |e| RecordError::mcap(path, e);
         let mut writer = options.create(BufWriter::new(file)).map_err(mcap_error)?;
         // before the schemas and channels, which open the first chunk: writing metadata
@@ -100,24 +147,16 @@ impl Recorder {
         writer
             .write_metadata(&Metadata { name: METADATA_NAME.to_string(), metadata: meta.metadata() })
             .map_err(mcap_error)?;
-        let mut channel = |topic: &str, name: &str, schema: serde_json::Value| -> Result<u16, RecordError> {
-            let schema_id = writer.add_schema(name, SCHEMA_ENCODING, &to_text(&schema)).map_err(mcap_error)?;
-            writer.add_channel(schema_id, topic, MESSAGE_ENCODING, &BTreeMap::new()).map_err(mcap_error)
-        };
+        let mut sink = Sink { path: path.to_path_buf(), writer, buffer: Vec::new(), encoding };
         let channels = Channels {
-            meta: channel(META_TOPIC, META, meta_schema())?,
-            scene: channel(SCENE_TOPIC, SCENE_UPDATE, scene_update_schema())?,
-            state: channel(SWARM_STATE_TOPIC, SWARM_STATE, swarm_state_schema(meta.agent_count, &meta.term_names))?,
-            metrics: channel(METRICS_TOPIC, METRICS, metrics_schema())?,
+            meta: sink.channel(META_TOPIC, META, meta_schema)?,
+            scene: sink.channel(SCENE_TOPIC, SCENE_UPDATE, scene_update_schema)?,
+            state: sink
+                .channel(SWARM_STATE_TOPIC, SWARM_STATE, || swarm_state_schema(meta.agent_count, &meta.term_names))?,
+            metrics: sink.channel(METRICS_TOPIC, METRICS, metrics_schema)?,
             payload: None,
         };
-        Ok(Self {
-            sink: Sink { path: path.to_path_buf(), writer, buffer: Vec::new() },
-            meta: meta.clone(),
-            channels,
-            last_nanos: None,
-            frames: 0,
-        })
+        Ok(Self { sink, meta: meta.clone(), channels, last_nanos: None, frames: 0 })
     }
 
     /// Writes one frame: its `/scene`, `/swarm/state` and `/metrics` messages, logged at the
@@ -167,14 +206,7 @@ impl Recorder {
         let channel = match self.channels.payload {
             Some(c) => c,
             None => {
-                let writer = &mut self.sink.writer;
-                let schema = writer
-                    .add_schema(PAYLOAD, SCHEMA_ENCODING, &to_text(&payload_schema(cables)))
-                    .map_err(|e| RecordError::mcap(&path, e))?;
-                let c = writer
-                    .add_channel(schema, PAYLOAD_TOPIC, MESSAGE_ENCODING, &BTreeMap::new())
-                    .map_err(|e| RecordError::mcap(&path, e))?;
-                *self.channels.payload.insert(c)
+                *self.channels.payload.insert(self.sink.channel(PAYLOAD_TOPIC, PAYLOAD, || payload_schema(cables))?)
             }
         };
         self.sink.message(channel, PAYLOAD_TOPIC, self.frames.wrapping_sub(1), log_time, payload)
@@ -220,21 +252,44 @@ impl Recorder {
 }
 
 impl Sink {
-    /// Encodes `message` as JSON and writes it on `channel`.
+    /// Adds the schema `name` and the channel `topic`; `json_schema` makes the JSON Schema
+    /// of a JSON log.
+    fn channel(
+        &mut self,
+        topic: &str,
+        name: &str,
+        json_schema: impl FnOnce() -> serde_json::Value,
+    ) -> Result<u16, RecordError> {
+        let json_text;
+        let data = match self.encoding {
+            LogEncoding::Protobuf if name == SCENE_UPDATE => SCENE_DESCRIPTORS,
+            LogEncoding::Protobuf => FORMATION_DESCRIPTORS,
+            LogEncoding::Json => {
+                json_text = to_text(&json_schema());
+                &json_text
+            }
+        };
+        let mcap_error = |e| RecordError::mcap(&self.path, e);
+        let schema = self.writer.add_schema(name, self.encoding.schema_encoding(), data).map_err(mcap_error)?;
+        let encoding = self.encoding.message_encoding();
+        self.writer.add_channel(schema, topic, encoding, &BTreeMap::new()).map_err(mcap_error)
+    }
+
+    /// Encodes `message` and writes it on `channel`.
     fn message(
         &mut self,
         channel: u16,
         topic: &'static str,
         sequence: u32,
         log_time: u64,
-        message: &impl Serialize,
+        message: &impl Message,
     ) -> Result<(), RecordError> {
         self.buffer.clear();
-        serde_json::to_writer(&mut self.buffer, message).map_err(|source| RecordError::Json {
-            path: self.path.clone(),
-            topic,
-            source,
-        })?;
+        match self.encoding {
+            LogEncoding::Protobuf => message.write_fields(&mut ProtoWriter::new(&mut self.buffer)),
+            LogEncoding::Json => serde_json::to_writer(&mut self.buffer, message)
+                .map_err(|source| RecordError::Json { path: self.path.clone(), topic, source })?,
+        }
         let header = MessageHeader { channel_id: channel, sequence, log_time, publish_time: log_time };
         self.writer.write_to_known_channel(&header, &self.buffer).map_err(|e| RecordError::mcap(&self.path, e))
     }
@@ -314,7 +369,11 @@ mod tests {
     }
 
     fn record(path: &Path, meta: &RecordMeta, frames: &[Frame]) -> RecordStats {
-        let mut recorder = Recorder::create(path, meta).expect("create");
+        record_with(path, meta, frames, LogEncoding::Protobuf)
+    }
+
+    fn record_with(path: &Path, meta: &RecordMeta, frames: &[Frame], encoding: LogEncoding) -> RecordStats {
+        let mut recorder = Recorder::create_with(path, meta, encoding).expect("create");
         for frame in frames {
             recorder.write(frame).expect("write");
         }
@@ -387,10 +446,10 @@ mod tests {
     }
 
     #[test]
-    fn record_reads_back_with_four_channels_and_the_written_state() {
+    fn json_record_reads_back_with_four_channels_and_the_written_state() {
         let path = temp_path("readback");
         let (meta, frames) = (meta(3), frames(50, 3));
-        let stats = record(&path, &meta, &frames);
+        let stats = record_with(&path, &meta, &frames, LogEncoding::Json);
         let bytes = std::fs::read(&path).expect("read back");
         assert_eq!(stats, RecordStats { messages: 1 + 3 * 50, bytes: bytes.len() as u64 });
 
@@ -450,7 +509,7 @@ mod tests {
         assert!(!summary.chunk_indexes.is_empty());
         let mut indexed = 0;
         for chunk in &summary.chunk_indexes {
-            assert_eq!(chunk.compression, "zstd");
+            assert_eq!(chunk.compression, "lz4");
             let indexes = summary.read_message_indexes(&bytes, chunk).expect("message indexes");
             indexed += indexes.values().map(Vec::len).sum::<usize>();
         }
@@ -459,6 +518,78 @@ mod tests {
         let metadata = mcap::read::metadata(&bytes, index).expect("the metadata record");
         assert_eq!(metadata.name, METADATA_NAME);
         assert_eq!(metadata.metadata, meta.metadata());
+        std::fs::remove_file(&path).expect("remove");
+    }
+
+    /// A frame with NaN and infinite numbers in every kind of field.
+    fn non_finite_frame() -> Frame {
+        let mut frame = frames(1, 3).remove(0);
+        frame.agents[0].position[1] = f64::NAN;
+        frame.agents[1].velocity = [f64::INFINITY; 3];
+        frame.agents[2].disturbance_estimate = Some([f64::NAN, 0.0, 0.0]);
+        frame.metrics.min_distance = f64::NAN;
+        frame.metrics.disturbance_error[2] = f64::NAN;
+        frame
+    }
+
+    /// `a == b` with NaN equal to NaN.
+    fn same_rows(a: &[Vec<[f64; 3]>], b: &[Vec<[f64; 3]>]) -> bool {
+        let bits = |r: &[Vec<[f64; 3]>]| -> Vec<u64> { r.iter().flatten().flatten().map(|x| x.to_bits()).collect() };
+        bits(a) == bits(b)
+    }
+
+    #[test]
+    fn protobuf_log_reads_back_to_the_written_values() {
+        let path = temp_path("protobuf");
+        let meta = meta(3);
+        let mut frames = frames(20, 3);
+        frames[0] = non_finite_frame();
+        frames[3].metrics.formation_error = None;
+        let stats = record(&path, &meta, &frames);
+        assert_eq!(stats.messages, 1 + 3 * 20);
+        let bytes = std::fs::read(&path).expect("read back");
+        let mut k = BTreeMap::<String, usize>::new();
+        for message in mcap::MessageStream::new(&bytes).expect("an MCAP file") {
+            let message = message.expect("a valid message");
+            let (channel, schema) = (&message.channel, message.channel.schema.as_ref().expect("a schema"));
+            assert_eq!((channel.message_encoding.as_str(), schema.encoding.as_str()), ("protobuf", "protobuf"));
+            let expected_descriptors =
+                if channel.topic == SCENE_TOPIC { SCENE_DESCRIPTORS } else { FORMATION_DESCRIPTORS };
+            assert_eq!(schema.data.as_ref(), expected_descriptors);
+            let i = *k.entry(channel.topic.clone()).and_modify(|i| *i += 1).or_default();
+            let frame = &frames[i];
+            let expected = match channel.topic.as_str() {
+                SWARM_STATE_TOPIC => serde_json::to_value(SwarmState::new(frame, &meta.term_names)),
+                METRICS_TOPIC => serde_json::to_value(Metrics::new(frame.time, &frame.metrics)),
+                META_TOPIC => serde_json::to_value(&meta),
+                _ => {
+                    // foxglove.SceneUpdate: one `entities` (2) field per agent, `id` (3) `agent/<i>`
+                    let entities: Vec<_> =
+                        super::super::protobuf::fields(&message.data).map(|f| f.expect("a field")).collect();
+                    assert_eq!(entities.len(), 3);
+                    let id = super::super::protobuf::fields(entities[2].1.bytes())
+                        .map(|f| f.expect("a field"))
+                        .find(|f| f.0 == 3);
+                    assert_eq!(id.map(|f| f.1.bytes()), Some(&b"agent/2"[..]));
+                    continue;
+                }
+            };
+            let value = super::super::message_json(&message).expect("decodable");
+            assert_eq!(value, expected.expect("serialisable"), "{} #{i}", channel.topic);
+        }
+        let log = super::super::RunLog::read(&path).expect("readable");
+        let written: Vec<Vec<[f64; 3]>> =
+            frames.iter().map(|f| f.agents.iter().map(|a| a.position).collect()).collect();
+        assert!(same_rows(&log.positions, &written));
+        let estimates: Vec<Vec<[f64; 3]>> = frames
+            .iter()
+            .map(|f| f.agents.iter().map(|a| a.disturbance_estimate.unwrap_or([f64::NAN; 3])).collect())
+            .collect();
+        assert!(same_rows(&log.estimates, &estimates));
+        assert_eq!(log.times, frames.iter().map(|f| f.time).collect::<Vec<_>>());
+        assert!(log.metrics[0].min_distance.is_nan() && log.metrics[3].formation_error.is_nan());
+        assert_eq!(log.metrics[1].formation_error, frames[1].metrics.formation_error.unwrap_or_default());
+        assert_eq!(log.meta.as_ref().map(|m| m.term_names.clone()), Some(meta.term_names.clone()));
         std::fs::remove_file(&path).expect("remove");
     }
 
@@ -522,13 +653,7 @@ mod tests {
     #[test]
     fn non_finite_values_give_valid_json() {
         let path = temp_path("non-finite");
-        let mut frame = frames(1, 3).remove(0);
-        frame.agents[0].position[1] = f64::NAN;
-        frame.agents[1].velocity = [f64::INFINITY; 3];
-        frame.agents[2].disturbance_estimate = Some([f64::NAN, 0.0, 0.0]);
-        frame.metrics.min_distance = f64::NAN;
-        frame.metrics.disturbance_error[2] = f64::NAN;
-        record(&path, &meta(3), &[frame]);
+        record_with(&path, &meta(3), &[non_finite_frame()], LogEncoding::Json);
         let bytes = std::fs::read(&path).expect("read back");
         for message in mcap::MessageStream::new(&bytes).expect("an MCAP file") {
             let message = message.expect("a valid message");

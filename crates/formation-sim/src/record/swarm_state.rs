@@ -18,6 +18,7 @@
 use serde::ser::{Serialize, SerializeMap, Serializer};
 use serde_json::Value;
 
+use super::protobuf::{ProtoMessage, ProtoWriter};
 use super::schema::{array_of_len, boolean, number, object, optional_vec3_rows, vec3_rows};
 use super::{AgentFrame, Frame};
 
@@ -101,6 +102,46 @@ impl Serialize for TermRows<'_> {
     fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
         // the recorder checked that every agent has every term
         serializer.collect_seq(self.agents.iter().map(|a| a.terms.get(self.k)))
+    }
+}
+
+/// Row of NaNs written for an agent without a disturbance estimate.
+const NO_ESTIMATE: [f64; 3] = [f64::NAN; 3];
+
+impl ProtoMessage for SwarmState<'_> {
+    /// `formation.SwarmState` (`proto/formation.proto`).
+    fn write_fields(&self, w: &mut ProtoWriter<'_>) {
+        w.double(1, self.time);
+        for (field, rows) in [(2, &self.positions), (3, &self.velocities), (4, &self.attitudes), (5, &self.commands)] {
+            rows.write(field, w);
+        }
+        w.doubles(6, self.efforts.iter().copied());
+        for (k, name) in self.terms.names.iter().enumerate() {
+            w.nested(7, |w| {
+                w.string(1, name);
+                for agent in self.terms.agents {
+                    // the recorder checked that every agent has every term
+                    w.vec3(2, agent.terms.get(k).unwrap_or(&NO_ESTIMATE));
+                }
+            });
+        }
+        self.disturbances.write(8, w);
+        for estimate in &self.disturbance_estimates {
+            w.vec3(9, estimate.as_ref().unwrap_or(&NO_ESTIMATE));
+        }
+        w.booleans(10, self.disturbance_estimates.iter().map(Option::is_some));
+        w.booleans(11, self.saturated.iter().copied());
+        w.booleans(12, self.non_finite_input.iter().copied());
+        w.booleans(13, self.barrier_breached.iter().copied());
+    }
+}
+
+impl Rows<'_> {
+    /// One `Vec3` message per agent on `field`.
+    fn write(&self, field: u32, w: &mut ProtoWriter<'_>) {
+        for agent in self.agents {
+            w.vec3(field, (self.field)(agent));
+        }
     }
 }
 

@@ -2,6 +2,8 @@
 
 use serde::Serialize;
 
+use super::protobuf::{ProtoMessage, ProtoWriter};
+
 /// A Foxglove `time` or `duration`: whole seconds and the nanoseconds past them.
 #[derive(Serialize, Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) struct Stamp {
@@ -17,6 +19,14 @@ impl Stamp {
     pub(crate) fn from_nanos(nanos: u64) -> Self {
         // the remainder is below 10^9 and so fits a u32
         Self { sec: nanos / 1_000_000_000, nsec: (nanos % 1_000_000_000) as u32 }
+    }
+}
+
+impl ProtoMessage for Stamp {
+    /// `google.protobuf.Timestamp` / `Duration`: `seconds` = 1, `nanos` = 2.
+    fn write_fields(&self, w: &mut ProtoWriter<'_>) {
+        w.uint(1, self.sec);
+        w.uint(2, u64::from(self.nsec));
     }
 }
 
