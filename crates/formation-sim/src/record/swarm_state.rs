@@ -105,8 +105,8 @@ impl Serialize for TermRows<'_> {
     }
 }
 
-/// Row of NaNs written for an agent without a disturbance estimate.
-const NO_ESTIMATE: [f64; 3] = [f64::NAN; 3];
+/// Row of NaNs, written for an agent without a disturbance estimate (or a term).
+const NAN_ROW: [f64; 3] = [f64::NAN; 3];
 
 impl ProtoMessage for SwarmState<'_> {
     /// `formation.SwarmState` (`proto/formation.proto`).
@@ -121,13 +121,13 @@ impl ProtoMessage for SwarmState<'_> {
                 w.string(1, name);
                 for agent in self.terms.agents {
                     // the recorder checked that every agent has every term
-                    w.vec3(2, agent.terms.get(k).unwrap_or(&NO_ESTIMATE));
+                    w.vec3(2, agent.terms.get(k).unwrap_or(&NAN_ROW));
                 }
             });
         }
         self.disturbances.write(8, w);
         for estimate in &self.disturbance_estimates {
-            w.vec3(9, estimate.as_ref().unwrap_or(&NO_ESTIMATE));
+            w.vec3(9, estimate.as_ref().unwrap_or(&NAN_ROW));
         }
         w.booleans(10, self.disturbance_estimates.iter().map(Option::is_some));
         w.booleans(11, self.saturated.iter().copied());
