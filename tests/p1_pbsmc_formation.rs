@@ -91,6 +91,7 @@ fn a_boundary_layer_cuts_pbsmc_chattering() {
 fn dmpc_solves_within_the_limits_on_a_short_run() {
     let mut scenario = load("p1_pbsmc_formation");
     scenario.simulation.duration = 10.0;
+    scenario.compare.as_mut().expect("[compare]").bound_after = 5.0;
     let table = compare(&scenario, &["dmpc".to_string()], "<test>").unwrap();
     let row = &table.rows[0];
     eprintln!("{}", table.to_text());

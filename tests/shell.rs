@@ -65,3 +65,18 @@ fn completions_are_printed_for_each_shell_and_a_closed_pipe_is_no_panic() {
         assert!(status.success() && !err.contains("panicked"), "{args:?}: {status:?} {err}");
     }
 }
+
+#[test]
+fn a_report_draws_the_paper_figures_from_its_log_when_the_scenario_file_is_gone() {
+    let dir = common::temp_dir("gone");
+    let file = dir.join("my_p1.toml");
+    std::fs::copy(common::scenario_path("p1_pbsmc_formation"), &file).expect("copy the scenario");
+    let file = file.to_str().expect("utf-8").to_string();
+    let out = formation_in(&dir, &["run", &file, "--duration", "20", "--out", "run"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    std::fs::remove_file(&file).expect("remove the scenario file");
+    let out = formation_in(&dir, &["report", "run/run.mcap"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let html = std::fs::read_to_string(dir.join("run/report.html")).expect("the report");
+    assert!(html.contains("p1-formation-error") && html.contains("V_max"), "no P1 figures with their limits");
+}

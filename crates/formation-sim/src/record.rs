@@ -35,6 +35,7 @@ mod proto_json;
 mod protobuf;
 mod reader;
 mod recorder;
+mod scenario_attachment;
 mod schema;
 mod swarm_state;
 mod time;
@@ -50,4 +51,5 @@ pub use reader::{LogMeta, MetricsRow, ReadError, Rows, RunLog};
 pub use recorder::{
     LogEncoding, META_TOPIC, METRICS_TOPIC, PAYLOAD_TOPIC, RecordStats, Recorder, SCENE_TOPIC, SWARM_STATE_TOPIC,
 };
+pub use scenario_attachment::{SCENARIO_ATTACHMENT, SCENARIO_MEDIA_TYPE, scenario_attachment};
 pub use swarm_state::SWARM_STATE;

@@ -96,12 +96,14 @@ pub fn write_report(log_path: &Path, out: &Path) -> Result<Vec<String>, ReportEr
         ));
         summary = None;
     }
-    // the scenario file named in the log (or the shipped scenario of that name), when it
-    // still reads and is the same scenario
+    // the scenario the log carries; for a log without it, the scenario file it names (or
+    // the shipped scenario of that name), when it still reads and is the same scenario
     let scenario = log.meta.as_ref().and_then(|m| {
-        let from_file = Scenario::from_file(&m.source).ok();
-        let shipped = || crate::scenario::shipped::text(&m.source).and_then(|t| Scenario::from_toml(t, &m.source).ok());
-        from_file.or_else(shipped).filter(|s| s.name == m.scenario)
+        let text = |t: &str| Scenario::from_toml(t, &m.source).ok();
+        let attached = log.scenario_toml.as_deref().and_then(text);
+        let from_file = || Scenario::from_file(&m.source).ok();
+        let shipped = || crate::scenario::shipped::text(&m.source).and_then(text);
+        attached.or_else(from_file).or_else(shipped).filter(|s| s.name == m.scenario)
     });
     let html = page::with_warnings(render_with(&log, summary.as_ref(), scenario.as_ref()), &warnings);
     std::fs::write(out, html).map_err(|source| ReportError::Io { path: out.to_path_buf(), source })?;

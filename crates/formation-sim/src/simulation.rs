@@ -626,7 +626,8 @@ impl Simulation {
                     .map(|t| t.names.iter().map(|s| s.to_string()).collect())
                     .unwrap_or_default(),
             };
-            self.recorder = Some(Recorder::create_with(path, &meta, self.log_encoding)?);
+            let scenario = self.scenario.to_toml();
+            self.recorder = Some(Recorder::create_with_scenario(path, &meta, self.log_encoding, Some(&scenario))?);
         }
         let agents = (0..self.controllers.len())
             .map(|i| {

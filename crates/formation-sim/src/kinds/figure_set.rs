@@ -16,3 +16,18 @@ pub enum FigureSet {
     /// P3's fencing of the target, distances against 2 r_in and mu, and the inputs T, n, phi
     TargetFencing,
 }
+
+impl FigureSet {
+    /// The set of a shipped controller named `name` (as `[controller.<name>]`), for a log read
+    /// without its scenario (an old log whose scenario file is gone): the kinds say the same
+    /// of their sections (tested), a user's kind is unknown here.
+    pub fn of_shipped_controller(name: &str) -> Self {
+        match name {
+            "pbsmc" | "consensus_formation" | "improved_smc" | "dmpc" => FigureSet::KinematicFormation,
+            "cascade_pid" | "delay_synchronization" => FigureSet::SetpointTracking,
+            "slung_load_transport" => FigureSet::SlungLoad,
+            "target_fencing" => FigureSet::TargetFencing,
+            _ => FigureSet::None,
+        }
+    }
+}

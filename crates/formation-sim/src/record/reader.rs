@@ -156,6 +156,8 @@ pub struct RunLog {
     pub metrics: Vec<MetricsRow>,
     /// P2: the `/payload` messages, `null`s as NaN (empty for a run without a load)
     pub payload: Vec<PayloadFrame>,
+    /// the scenario the run was recorded from (its `scenario.toml` attachment), if the log has it
+    pub scenario_toml: Option<String>,
     /// why the file ended before its end record (a run killed or crashed while writing),
     /// `None` for a complete log; the records before the cut are read
     pub ends_early: Option<String>,
@@ -189,7 +191,7 @@ impl RunLog {
         // a log cut short has no end magic: read it up to its last whole record
         let stream = mcap::MessageStream::new_with_options(&bytes, mcap::read::Options::IgnoreEndMagic.into())
             .map_err(|e| fail(format!("not an MCAP file: {e}")))?;
-        let mut log = RunLog::default();
+        let mut log = RunLog { scenario_toml: super::scenario_attachment(&bytes), ..RunLog::default() };
         for message in stream {
             let message = match message {
                 Ok(m) => m,

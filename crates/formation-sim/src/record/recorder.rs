@@ -14,6 +14,7 @@ use super::meta::{META, METADATA_NAME, meta_schema};
 use super::metrics::{METRICS, Metrics, metrics_schema};
 use super::payload::{PAYLOAD, PayloadFrame, payload_schema};
 use super::protobuf::{ProtoMessage, ProtoWriter};
+use super::scenario_attachment::{SCENARIO_ATTACHMENT, SCENARIO_MEDIA_TYPE};
 use super::schema::to_text;
 use super::swarm_state::{SWARM_STATE, SwarmState, swarm_state_schema};
 use super::time::{Stamp, nanos};
@@ -128,6 +129,17 @@ impl Recorder {
 
     /// Like [`create`](Self::create), with the messages in `encoding`.
     pub fn create_with(path: &Path, meta: &RecordMeta, encoding: LogEncoding) -> Result<Self, RecordError> {
+        Self::create_with_scenario(path, meta, encoding, None)
+    }
+
+    /// Like [`create_with`](Self::create_with), with the run's scenario text attached as
+    /// [`SCENARIO_ATTACHMENT`] before the first chunk.
+    pub fn create_with_scenario(
+        path: &Path,
+        meta: &RecordMeta,
+        encoding: LogEncoding,
+        scenario: Option<&str>,
+    ) -> Result<Self, RecordError> {
         if let Some(reason) = meta.problem() {
             return Err(RecordError::InvalidMeta { path: path.to_path_buf(), reason });
         }
@@ -147,6 +159,16 @@ impl Recorder {
         writer
             .write_metadata(&Metadata { name: METADATA_NAME.to_string(), metadata: meta.metadata() })
             .map_err(mcap_error)?;
+        if let Some(text) = scenario {
+            let attachment = mcap::Attachment {
+                log_time: 0,
+                create_time: 0,
+                name: SCENARIO_ATTACHMENT.to_string(),
+                media_type: SCENARIO_MEDIA_TYPE.to_string(),
+                data: std::borrow::Cow::Borrowed(text.as_bytes()),
+            };
+            writer.attach(&attachment).map_err(mcap_error)?;
+        }
         let mut sink = Sink { path: path.to_path_buf(), writer, buffer: Vec::new(), encoding };
         let channels = Channels {
             meta: sink.channel(META_TOPIC, META, meta_schema)?,

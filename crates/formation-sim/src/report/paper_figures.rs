@@ -8,25 +8,26 @@ use crate::kinds::{FigureSet, controller_kind};
 use crate::record::RunLog;
 use crate::scenario::Scenario;
 
-/// The figures of `set` from the log and the run's scenario.
-fn figures_of(set: FigureSet, log: &RunLog, scenario: &Scenario) -> Vec<Figure> {
+/// The figures of `set` from the log and (when it could be read) the run's scenario.
+fn figures_of(set: FigureSet, log: &RunLog, scenario: Option<&Scenario>) -> Vec<Figure> {
     match set {
         FigureSet::None => Vec::new(),
-        FigureSet::KinematicFormation => kinematic_formation_figures::figures(log, Some(scenario)),
-        FigureSet::SetpointTracking => setpoint_tracking_figures::figures(log, Some(scenario)),
+        FigureSet::KinematicFormation => kinematic_formation_figures::figures(log, scenario),
+        FigureSet::SetpointTracking => setpoint_tracking_figures::figures(log, scenario),
         FigureSet::SlungLoad => slung_load_figures::figures(log),
-        FigureSet::TargetFencing => target_fencing_figures::figures(log, Some(scenario)),
+        FigureSet::TargetFencing => target_fencing_figures::figures(log, scenario),
     }
 }
 
 /// The paper figures of the run recorded in `log`, chosen by the kind of `scenario`'s
-/// controller (none without the scenario, or for a kind not registered in this process).
+/// controller; without the scenario, by the controller the log names (its figures then say
+/// what they cannot draw).
 pub fn paper_figures(log: &RunLog, scenario: Option<&Scenario>) -> Vec<Figure> {
-    let Some(s) = scenario else { return Vec::new() };
-    match controller_kind(&s.controller) {
-        Ok(kind) => figures_of(kind.figures(), log, s),
-        Err(_) => Vec::new(),
-    }
+    let set = match scenario {
+        Some(s) => controller_kind(&s.controller).map_or(FigureSet::None, |k| k.figures()),
+        None => log.meta.as_ref().map_or(FigureSet::None, |m| FigureSet::of_shipped_controller(&m.controller)),
+    };
+    figures_of(set, log, scenario)
 }
 
 #[cfg(test)]
@@ -50,11 +51,26 @@ mod tests {
         for (name, set) in cases {
             let s = shipped(name);
             assert_eq!(controller_kind(&s.controller).expect("shipped kind").figures(), set, "{name}");
+            assert_eq!(FigureSet::of_shipped_controller(s.controller.name()), set, "{name} by name");
         }
     }
 
     #[test]
-    fn a_log_without_its_scenario_gets_no_paper_figures() {
+    fn every_shipped_scenarios_kind_and_its_name_give_one_set() {
+        let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios");
+        for name in crate::scenario::shipped::names() {
+            let s = Scenario::from_file(format!("{dir}/{name}.toml")).expect("a shipped scenario loads");
+            let kind = controller_kind(&s.controller).expect("shipped kind").figures();
+            assert_eq!(FigureSet::of_shipped_controller(s.controller.name()), kind, "{name}");
+            for v in s.compare.iter().flat_map(|c| &c.variants) {
+                let by_kind = controller_kind(&v.controller).expect("shipped kind").figures();
+                assert_eq!(FigureSet::of_shipped_controller(v.controller.name()), by_kind, "{name}: {}", v.name);
+            }
+        }
+    }
+
+    #[test]
+    fn a_log_without_metadata_or_scenario_gets_no_paper_figures() {
         assert!(paper_figures(&RunLog::default(), None).is_empty());
     }
 }
