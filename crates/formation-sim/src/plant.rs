@@ -2,6 +2,7 @@
 
 pub(crate) mod agent_rk4;
 pub mod any_plant;
+pub mod attitude_angles;
 pub mod double_integrator;
 pub mod environment;
 pub mod fixed_wing_load_factor;
@@ -15,6 +16,7 @@ pub mod swarm;
 use formation_core::{Actuation, OwnState, Vec3};
 
 pub use any_plant::AnyPlant;
+pub use attitude_angles::AttitudeAngles;
 pub use double_integrator::DoubleIntegrator;
 pub use environment::{CalmAir, Environment};
 pub use fixed_wing_load_factor::FixedWingLoadFactor;
@@ -70,6 +72,10 @@ pub trait Plant: Send + Sync {
     }
     /// Short name for logs.
     fn name(&self) -> &'static str;
+    /// What [`Plant::own_state`]'s attitude holds.
+    fn attitude_angles(&self) -> AttitudeAngles {
+        AttitudeAngles::Body
+    }
     /// Which actuator limits act on drone `i` now (plants with Table-1-style limits only).
     fn limit_activity<E: Environment>(
         &self,

@@ -8,10 +8,11 @@
 //!
 //! | topic | schema | per frame |
 //! | --- | --- | --- |
-//! | `/scene` | `foxglove.SceneUpdate` | one entity `agent/<i>` per agent: safety sphere, body, velocity arrow, label |
+//! | `/scene` | `foxglove.SceneUpdate` | one entity `agent/<i>` per agent: safety sphere, body, velocity arrow, label; then the world's objects (obstacles at the first frame, P3's `target`, P2's `load` and `cables`) |
 //! | `/swarm/state` | `formation.SwarmState` | every agent's state, command, command terms and flags, as `(N, 3)` rows |
 //! | `/metrics` | `formation.Metrics` | minimum distance and pair, sync error, formation error, disturbance errors, links |
 //! | `/meta` | `formation.Meta` | once, at t = 0: the [`RecordMeta`] (also the metadata record `formation`) |
+//! | `/tf` | `foxglove.FrameTransforms` | one transform `world` -> `agent/<i>` per agent: position and body orientation |
 //! | `/payload` | `formation.Payload` | P2 only (a slung load): load state and reference, cable tensions and slack flags, the parts of the true disturbance |
 //!
 //! Log and publish times are the simulation time in nanoseconds. The file has lz4 chunks
@@ -27,7 +28,9 @@
 
 mod error;
 mod foxglove;
+mod foxglove_types;
 mod frame;
+mod frame_transforms;
 mod meta;
 mod metrics;
 mod payload;
@@ -36,6 +39,8 @@ mod protobuf;
 mod reader;
 mod recorder;
 mod scenario_attachment;
+mod scene_entity;
+mod scene_objects;
 mod schema;
 mod swarm_state;
 mod time;
@@ -43,6 +48,7 @@ mod time;
 pub use error::RecordError;
 pub use foxglove::{BODY_DIAMETER, SCENE_UPDATE};
 pub use frame::{AgentFrame, Frame, MetricsFrame};
+pub use frame_transforms::{FRAME_TRANSFORMS, WORLD_FRAME, agent_frame_id};
 pub use meta::{META, METADATA_NAME, RecordMeta};
 pub use metrics::METRICS;
 pub use payload::{PAYLOAD, PayloadFrame};
@@ -50,6 +56,8 @@ pub use proto_json::{message_json, protobuf_to_json};
 pub use reader::{LogMeta, MetricsRow, ReadError, Rows, RunLog};
 pub use recorder::{
     LogEncoding, META_TOPIC, METRICS_TOPIC, PAYLOAD_TOPIC, RecordStats, Recorder, SCENE_TOPIC, SWARM_STATE_TOPIC,
+    TF_TOPIC,
 };
 pub use scenario_attachment::{SCENARIO_ATTACHMENT, SCENARIO_MEDIA_TYPE, scenario_attachment};
+pub use scene_objects::{SceneObject, SceneShape};
 pub use swarm_state::SWARM_STATE;

@@ -629,6 +629,7 @@ impl Simulation {
             let scenario = self.scenario.to_toml();
             self.recorder = Some(Recorder::create_with_scenario(path, &meta, self.log_encoding, Some(&scenario))?);
         }
+        let angles = self.plant.attitude_angles();
         let agents = (0..self.controllers.len())
             .map(|i| {
                 let tick = &self.ticks[i];
@@ -636,6 +637,7 @@ impl Simulation {
                     position: self.own[i].position.into(),
                     velocity: self.own[i].velocity.into(),
                     attitude: self.own[i].attitude.into(),
+                    orientation: angles.orientation(self.own[i].attitude.into()),
                     command: self.inputs[i].as_vec3().into(),
                     effort: tick.effort,
                     terms: tick.terms.clone(),

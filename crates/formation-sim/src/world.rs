@@ -10,6 +10,7 @@ pub mod disturbance;
 pub mod dryden;
 pub mod extension;
 pub mod fencing_scene;
+pub mod load_scene;
 pub mod obstacles;
 pub mod payload_watch;
 pub mod profile;

@@ -72,6 +72,9 @@ impl Plant for AnyPlant {
     fn name(&self) -> &'static str {
         each!(self, p => p.name())
     }
+    fn attitude_angles(&self) -> super::AttitudeAngles {
+        each!(self, p => p.attitude_angles())
+    }
     fn limit_activity<E: Environment>(
         &self,
         t: f64,

@@ -47,6 +47,7 @@ impl FixedWingLoadFactor {
 impl AgentModel for FixedWingLoadFactor {
     const STATE_LEN: usize = 6;
     const NAME: &'static str = "fixed_wing_load_factor";
+    const ATTITUDE: super::AttitudeAngles = super::AttitudeAngles::Path;
 
     fn initial_state(&self) -> Vec<f64> {
         point_mass_state(&self.position, &self.velocity)

@@ -57,6 +57,7 @@ impl FixedWingPointMass {
 impl AgentModel for FixedWingPointMass {
     const STATE_LEN: usize = 6;
     const NAME: &'static str = "fixed_wing_point_mass";
+    const ATTITUDE: super::AttitudeAngles = super::AttitudeAngles::Path;
 
     fn initial_state(&self) -> Vec<f64> {
         point_mass_state(&self.position, &self.velocity)

@@ -106,6 +106,7 @@ impl KinematicFixedWing {
 impl AgentModel for KinematicFixedWing {
     const STATE_LEN: usize = 6;
     const NAME: &'static str = "kinematic_fixed_wing";
+    const ATTITUDE: super::AttitudeAngles = super::AttitudeAngles::Path;
 
     fn initial_state(&self) -> Vec<f64> {
         let (p, k) = (self.position, self.kinematics);

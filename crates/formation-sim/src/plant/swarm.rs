@@ -5,7 +5,7 @@ use rayon::prelude::*;
 
 use super::agent_rk4::{MAX_AGENT_STATE, rk4_step_of_one_agent, stage_times};
 use super::kinematic_fixed_wing::LimitActivity;
-use super::{Environment, Plant, PlantFault};
+use super::{AttitudeAngles, Environment, Plant, PlantFault};
 
 /// The dynamics of one vehicle that does not interact physically with the others.
 pub trait AgentModel: Send + Sync {
@@ -13,6 +13,8 @@ pub trait AgentModel: Send + Sync {
     const STATE_LEN: usize;
     /// Short name for logs.
     const NAME: &'static str;
+    /// What [`AgentModel::own_state`]'s attitude holds.
+    const ATTITUDE: AttitudeAngles = AttitudeAngles::Body;
     /// The agent's initial state (`STATE_LEN` values).
     fn initial_state(&self) -> Vec<f64>;
     /// `dx/dt` of this agent for the held input, external force [N] and wind [m/s].
@@ -161,6 +163,9 @@ impl<M: AgentModel> Plant for Swarm<M> {
 
     fn name(&self) -> &'static str {
         M::NAME
+    }
+    fn attitude_angles(&self) -> AttitudeAngles {
+        M::ATTITUDE
     }
 
     fn limit_activity<E: Environment>(

@@ -10,11 +10,14 @@
 //! disappears instead of carrying `null` coordinates.
 
 use nalgebra::{UnitQuaternion, Vector3 as NVector3};
-use serde::Serialize;
 use serde_json::{Value, json};
 
-use super::protobuf::{ProtoMessage, ProtoWriter};
-use super::schema::{array, boolean, integer, number, string};
+use super::foxglove_types::{
+    Color, IDENTITY, Pose, Quaternion, Vector3, color, duration, object, pose, time, vector, vector3,
+};
+use super::frame_transforms::agent_frame_id;
+use super::scene_entity::{ArrowPrimitive, SceneEntity, SceneUpdate, SizedPrimitive, TextPrimitive};
+use super::schema::{array, boolean, number, string};
 use super::{Frame, time::Stamp};
 
 /// Schema name of the `/scene` channel.
@@ -32,95 +35,6 @@ const BODY: Color = Color { r: 0.1, g: 0.2, b: 0.6, a: 1.0 };
 const ARROW: Color = Color { r: 1.0, g: 0.8, b: 0.1, a: 1.0 };
 const LABEL: Color = Color { r: 1.0, g: 1.0, b: 1.0, a: 1.0 };
 
-/// `foxglove.SceneUpdate`: entities to add or replace.
-#[derive(Serialize)]
-pub(crate) struct SceneUpdate {
-    /// never used: every entity is replaced by id
-    deletions: [(); 0],
-    entities: Vec<SceneEntity>,
-}
-
-/// `foxglove.SceneEntity`, with the primitive kinds this recorder never draws left empty.
-#[derive(Serialize)]
-struct SceneEntity {
-    timestamp: Stamp,
-    frame_id: &'static str,
-    id: String,
-    lifetime: Stamp,
-    frame_locked: bool,
-    metadata: [(); 0],
-    arrows: Vec<ArrowPrimitive>,
-    cubes: [(); 0],
-    spheres: Vec<SpherePrimitive>,
-    cylinders: [(); 0],
-    lines: [(); 0],
-    triangles: [(); 0],
-    texts: Vec<TextPrimitive>,
-    models: [(); 0],
-}
-
-#[derive(Serialize, Clone, Copy)]
-struct Vector3 {
-    x: f64,
-    y: f64,
-    z: f64,
-}
-
-#[derive(Serialize, Clone, Copy)]
-struct Quaternion {
-    x: f64,
-    y: f64,
-    z: f64,
-    w: f64,
-}
-
-#[derive(Serialize, Clone, Copy)]
-struct Pose {
-    position: Vector3,
-    orientation: Quaternion,
-}
-
-#[derive(Serialize, Clone, Copy)]
-struct Color {
-    r: f64,
-    g: f64,
-    b: f64,
-    a: f64,
-}
-
-#[derive(Serialize)]
-struct SpherePrimitive {
-    pose: Pose,
-    size: Vector3,
-    color: Color,
-}
-
-#[derive(Serialize)]
-struct ArrowPrimitive {
-    pose: Pose,
-    shaft_length: f64,
-    shaft_diameter: f64,
-    head_length: f64,
-    head_diameter: f64,
-    color: Color,
-}
-
-#[derive(Serialize)]
-struct TextPrimitive {
-    pose: Pose,
-    billboard: bool,
-    font_size: f64,
-    scale_invariant: bool,
-    color: Color,
-    text: String,
-}
-
-const IDENTITY: Quaternion = Quaternion { x: 0.0, y: 0.0, z: 0.0, w: 1.0 };
-
-fn vector(v: [f64; 3]) -> Vector3 {
-    Vector3 { x: v[0], y: v[1], z: v[2] }
-}
-
 fn ball(diameter: f64) -> Vector3 {
     Vector3 { x: diameter, y: diameter, z: diameter }
 }
@@ -134,22 +48,7 @@ pub(crate) fn scene_update(frame: &Frame, safety_distance: f64, stamp: Stamp) ->
         .iter()
         .enumerate()
         .map(|(i, agent)| {
-            let mut entity = SceneEntity {
-                timestamp: stamp,
-                frame_id: "world",
-                id: format!("agent/{i}"),
-                lifetime: Stamp::ZERO,
-                frame_locked: false,
-                metadata: [],
-                arrows: Vec::new(),
-                cubes: [],
-                spheres: Vec::new(),
-                cylinders: [],
-                lines: [],
-                triangles: [],
-                texts: Vec::new(),
-                models: [],
-            };
+            let mut entity = SceneEntity::new(agent_frame_id(i), stamp);
             if !agent.position.iter().all(|x| x.is_finite()) {
                 return entity;
             }
@@ -157,13 +56,13 @@ pub(crate) fn scene_update(frame: &Frame, safety_distance: f64, stamp: Stamp) ->
             let position = vector(agent.position);
             let at = Pose { position, orientation: IDENTITY };
             if safety_distance > 0.0 {
-                entity.spheres.push(SpherePrimitive {
+                entity.spheres.push(SizedPrimitive {
                     pose: at,
                     size: ball(safety_distance),
                     color: if breached { BREACHED } else { SAFE },
                 });
             }
-            entity.spheres.push(SpherePrimitive { pose: at, size: ball(BODY_DIAMETER), color: BODY });
+            entity.spheres.push(SizedPrimitive { pose: at, size: ball(BODY_DIAMETER), color: BODY });
             if let Some(arrow) = velocity_arrow(position, agent.velocity) {
                 entity.arrows.push(arrow);
             }
@@ -204,98 +103,6 @@ fn velocity_arrow(tail: Vector3, velocity: [f64; 3]) -> Option<ArrowPrimitive> {
         head_diameter: 0.5 * BODY_DIAMETER,
         color: ARROW,
     })
-}
-
-impl ProtoMessage for SceneUpdate {
-    /// `foxglove.SceneUpdate`: `entities` = 2 (no deletions).
-    fn write_fields(&self, w: &mut ProtoWriter<'_>) {
-        for entity in &self.entities {
-            w.message(2, entity);
-        }
-    }
-}
-
-impl ProtoMessage for SceneEntity {
-    /// `foxglove.SceneEntity`: the fields this recorder fills, by Foxglove's numbers.
-    fn write_fields(&self, w: &mut ProtoWriter<'_>) {
-        w.message(1, &self.timestamp);
-        w.string(2, self.frame_id);
-        w.string(3, &self.id);
-        w.message(4, &self.lifetime);
-        w.boolean(5, self.frame_locked);
-        for arrow in &self.arrows {
-            w.message(7, arrow);
-        }
-        for sphere in &self.spheres {
-            w.message(9, sphere);
-        }
-        for text in &self.texts {
-            w.message(13, text);
-        }
-    }
-}
-
-impl ProtoMessage for Vector3 {
-    fn write_fields(&self, w: &mut ProtoWriter<'_>) {
-        w.double(1, self.x);
-        w.double(2, self.y);
-        w.double(3, self.z);
-    }
-}
-
-impl ProtoMessage for Quaternion {
-    fn write_fields(&self, w: &mut ProtoWriter<'_>) {
-        w.double(1, self.x);
-        w.double(2, self.y);
-        w.double(3, self.z);
-        w.double(4, self.w);
-    }
-}
-
-impl ProtoMessage for Pose {
-    fn write_fields(&self, w: &mut ProtoWriter<'_>) {
-        w.message(1, &self.position);
-        w.message(2, &self.orientation);
-    }
-}
-
-impl ProtoMessage for Color {
-    fn write_fields(&self, w: &mut ProtoWriter<'_>) {
-        w.double(1, self.r);
-        w.double(2, self.g);
-        w.double(3, self.b);
-        w.double(4, self.a);
-    }
-}
-
-impl ProtoMessage for SpherePrimitive {
-    fn write_fields(&self, w: &mut ProtoWriter<'_>) {
-        w.message(1, &self.pose);
-        w.message(2, &self.size);
-        w.message(3, &self.color);
-    }
-}
-
-impl ProtoMessage for ArrowPrimitive {
-    fn write_fields(&self, w: &mut ProtoWriter<'_>) {
-        w.message(1, &self.pose);
-        w.double(2, self.shaft_length);
-        w.double(3, self.shaft_diameter);
-        w.double(4, self.head_length);
-        w.double(5, self.head_diameter);
-        w.message(6, &self.color);
-    }
-}
-
-impl ProtoMessage for TextPrimitive {
-    fn write_fields(&self, w: &mut ProtoWriter<'_>) {
-        w.message(1, &self.pose);
-        w.boolean(2, self.billboard);
-        w.double(3, self.font_size);
-        w.boolean(4, self.scale_invariant);
-        w.message(5, &self.color);
-        w.string(6, &self.text);
-    }
 }
 
 /// The JSON Schema of `foxglove.SceneUpdate`, field for field as Foxglove defines it.
@@ -345,77 +152,6 @@ pub(crate) fn scene_update_schema() -> Value {
         vec![
             ("deletions", array(deletion, "Scene entities to delete")),
             ("entities", array(entity, "Scene entities to add or replace")),
-        ],
-    )
-}
-
-/// A Foxglove object schema: all `properties` required, other keys allowed (as Foxglove's).
-fn object(title: &str, description: &str, properties: Vec<(&str, Value)>) -> Value {
-    let required: Vec<&str> = properties.iter().map(|(name, _)| *name).collect();
-    let properties: serde_json::Map<String, Value> =
-        properties.into_iter().map(|(name, s)| (name.to_string(), s)).collect();
-    json!({
-        "title": title,
-        "description": description,
-        "type": "object",
-        "properties": properties,
-        "required": required,
-    })
-}
-
-fn time(description: &str) -> Value {
-    let mut t = object("time", description, vec![("sec", integer("seconds")), ("nsec", nanoseconds())]);
-    t["required"] = json!([]);
-    t
-}
-
-fn duration(description: &str) -> Value {
-    let mut d = object(
-        "duration",
-        description,
-        vec![("sec", json!({ "type": "integer", "description": "seconds" })), ("nsec", nanoseconds())],
-    );
-    d["required"] = json!([]);
-    d
-}
-
-fn nanoseconds() -> Value {
-    json!({ "type": "integer", "minimum": 0, "maximum": 999_999_999, "description": "nanoseconds" })
-}
-
-fn vector3(title: &str, description: &str) -> Value {
-    object(
-        title,
-        description,
-        vec![("x", number("x coordinate")), ("y", number("y coordinate")), ("z", number("z coordinate"))],
-    )
-}
-
-fn pose(description: &str) -> Value {
-    let orientation = object(
-        "foxglove.Quaternion",
-        "Quaternion denoting orientation in 3D space",
-        vec![("x", number("x value")), ("y", number("y value")), ("z", number("z value")), ("w", number("w value"))],
-    );
-    object(
-        "foxglove.Pose",
-        description,
-        vec![
-            ("position", vector3("foxglove.Vector3", "Point denoting position in 3D space")),
-            ("orientation", orientation),
-        ],
-    )
-}
-
-fn color(description: &str) -> Value {
-    object(
-        "foxglove.Color",
-        description,
-        vec![
-            ("r", number("Red value between 0 and 1")),
-            ("g", number("Green value between 0 and 1")),
-            ("b", number("Blue value between 0 and 1")),
-            ("a", number("Alpha value between 0 and 1")),
         ],
     )
 }
@@ -559,6 +295,7 @@ mod tests {
             position,
             velocity,
             attitude: [0.0; 3],
+            orientation: [0.0, 0.0, 0.0, 1.0],
             command: [0.0; 3],
             effort: 0.0,
             terms: vec![],

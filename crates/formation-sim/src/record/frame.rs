@@ -9,6 +9,9 @@ pub struct AgentFrame {
     pub velocity: [f64; 3],
     /// attitude (roll, pitch, yaw for a quadrotor; the plant's angles otherwise) [rad]
     pub attitude: [f64; 3],
+    /// the body frame's orientation in the world frame, a unit quaternion `[x, y, z, w]`
+    /// (from `attitude` by the plant's convention; the `/tf` transform `world` -> `agent/<i>`)
+    pub orientation: [f64; 4],
     /// the applied command, in the plant's own units
     pub command: [f64; 3],
     /// control effort of the tick, in the controller's measure (P0: manoeuvring force beyond trim [N])

@@ -10,11 +10,13 @@ use mcap::{WriteOptions, Writer};
 use serde::Serialize;
 
 use super::foxglove::{SCENE_UPDATE, scene_update, scene_update_schema};
+use super::frame_transforms::{FRAME_TRANSFORMS, frame_transforms, frame_transforms_schema};
 use super::meta::{META, METADATA_NAME, meta_schema};
 use super::metrics::{METRICS, Metrics, metrics_schema};
 use super::payload::{PAYLOAD, PayloadFrame, payload_schema};
 use super::protobuf::{ProtoMessage, ProtoWriter};
 use super::scenario_attachment::{SCENARIO_ATTACHMENT, SCENARIO_MEDIA_TYPE};
+use super::scene_objects::{SceneObject, objects_update};
 use super::schema::to_text;
 use super::swarm_state::{SWARM_STATE, SwarmState, swarm_state_schema};
 use super::time::{Stamp, nanos};
@@ -30,10 +32,14 @@ pub const METRICS_TOPIC: &str = "/metrics";
 pub const META_TOPIC: &str = "/meta";
 /// Topic of P2's load and cables (`formation.Payload`), only in runs that carry a load.
 pub const PAYLOAD_TOPIC: &str = "/payload";
+/// Topic of every agent's body frame (`foxglove.FrameTransforms`).
+pub const TF_TOPIC: &str = "/tf";
 
 /// The FileDescriptorSet of `foxglove.SceneUpdate` (`proto/foxglove/SceneUpdate.proto`,
 /// made by `scripts/proto-descriptors`).
 const SCENE_DESCRIPTORS: &[u8] = include_bytes!("proto/foxglove_scene_update.desc");
+/// The FileDescriptorSet of `foxglove.FrameTransforms` (`proto/foxglove/FrameTransforms.proto`).
+const TF_DESCRIPTORS: &[u8] = include_bytes!("proto/foxglove_frame_transforms.desc");
 /// The FileDescriptorSet of the `formation.*` messages (`proto/formation.proto`).
 const FORMATION_DESCRIPTORS: &[u8] = include_bytes!("proto/formation.desc");
 
@@ -108,6 +114,7 @@ struct Channels {
     scene: u16,
     state: u16,
     metrics: u16,
+    tf: u16,
     payload: Option<u16>,
 }
 
@@ -176,6 +183,7 @@ impl Recorder {
             state: sink
                 .channel(SWARM_STATE_TOPIC, SWARM_STATE, || swarm_state_schema(meta.agent_count, &meta.term_names))?,
             metrics: sink.channel(METRICS_TOPIC, METRICS, metrics_schema)?,
+            tf: sink.channel(TF_TOPIC, FRAME_TRANSFORMS, frame_transforms_schema)?,
             payload: None,
         };
         Ok(Self { sink, meta: meta.clone(), channels, last_nanos: None, frames: 0 })
@@ -200,6 +208,8 @@ impl Recorder {
         let sequence = self.frames;
         let scene = scene_update(frame, meta.safety_distance, Stamp::from_nanos(log_time));
         sink.message(channels.scene, SCENE_TOPIC, sequence, log_time, &scene)?;
+        let transforms = frame_transforms(frame, Stamp::from_nanos(log_time));
+        sink.message(channels.tf, TF_TOPIC, sequence, log_time, &transforms)?;
         let state = SwarmState::new(frame, &meta.term_names);
         sink.message(channels.state, SWARM_STATE_TOPIC, sequence, log_time, &state)?;
         let metrics = Metrics::new(frame.time, &frame.metrics);
@@ -232,6 +242,22 @@ impl Recorder {
             }
         };
         self.sink.message(channel, PAYLOAD_TOPIC, self.frames.wrapping_sub(1), log_time, payload)
+    }
+
+    /// Adds or replaces `objects` in `/scene` at the time of the frame just written (a
+    /// second `foxglove.SceneUpdate` of that time: obstacles once, a target or a load every frame).
+    pub fn write_objects(&mut self, time: f64, objects: &[SceneObject]) -> Result<(), RecordError> {
+        let Some(log_time) = nanos(time).filter(|t| Some(*t) == self.last_nanos) else {
+            let reason = "scene objects go with the frame just written, at its time".to_string();
+            return Err(RecordError::InvalidFrame { path: self.sink.path.clone(), time, reason });
+        };
+        let update = objects_update(objects, Stamp::from_nanos(log_time));
+        self.sink.message(self.channels.scene, SCENE_TOPIC, self.frames.wrapping_sub(1), log_time, &update)
+    }
+
+    /// Number of frames written so far.
+    pub fn frames_written(&self) -> u32 {
+        self.frames
     }
 
     /// Writes the summary section and the footer, and closes the file.
@@ -285,6 +311,7 @@ impl Sink {
         let json_text;
         let data = match self.encoding {
             LogEncoding::Protobuf if name == SCENE_UPDATE => SCENE_DESCRIPTORS,
+            LogEncoding::Protobuf if name == FRAME_TRANSFORMS => TF_DESCRIPTORS,
             LogEncoding::Protobuf => FORMATION_DESCRIPTORS,
             LogEncoding::Json => {
                 json_text = to_text(&json_schema());
@@ -358,6 +385,7 @@ mod tests {
                             position: [30.0 * i as f64 + 5.0 * phase.cos(), 5.0 * phase.sin(), 100.0],
                             velocity: [-5.0 * phase.sin(), 5.0 * phase.cos(), 0.0],
                             attitude: [0.0, 0.01 * phase, phase % 6.0],
+                            orientation: [0.0, 0.0, 0.0, 1.0],
                             command: wave(2.0),
                             effort: 1.5 + phase.sin(),
                             terms: vec![wave(1.0), wave(0.5), wave(0.25)],
@@ -468,12 +496,12 @@ mod tests {
     }
 
     #[test]
-    fn json_record_reads_back_with_four_channels_and_the_written_state() {
+    fn json_record_reads_back_with_five_channels_and_the_written_state() {
         let path = temp_path("readback");
         let (meta, frames) = (meta(3), frames(50, 3));
         let stats = record_with(&path, &meta, &frames, LogEncoding::Json);
         let bytes = std::fs::read(&path).expect("read back");
-        assert_eq!(stats, RecordStats { messages: 1 + 3 * 50, bytes: bytes.len() as u64 });
+        assert_eq!(stats, RecordStats { messages: 1 + 4 * 50, bytes: bytes.len() as u64 });
 
         let mut counts: BTreeMap<String, usize> = BTreeMap::new();
         let mut last_time: BTreeMap<String, u64> = BTreeMap::new();
@@ -486,6 +514,7 @@ mod tests {
                 SWARM_STATE_TOPIC => SWARM_STATE,
                 METRICS_TOPIC => METRICS,
                 META_TOPIC => META,
+                TF_TOPIC => FRAME_TRANSFORMS,
                 other => panic!("unexpected topic {other}"),
             };
             assert_eq!(schema.name, expected_schema);
@@ -514,20 +543,26 @@ mod tests {
                     assert_eq!(value, serde_json::to_value(&meta).expect("serialisable"));
                 }
                 SCENE_TOPIC => assert_eq!(value["entities"][2]["id"], "agent/2"),
+                TF_TOPIC => {
+                    let written =
+                        serde_json::to_value(frame_transforms(&frames[*k], Stamp::from_nanos(message.log_time)));
+                    assert_eq!(value, written.expect("serialisable"));
+                    assert_eq!(value["transforms"][2]["child_frame_id"], "agent/2");
+                }
                 _ => {}
             }
             *k += 1;
         }
         let expected: BTreeMap<String, usize> =
-            [(SCENE_TOPIC, 50), (SWARM_STATE_TOPIC, 50), (METRICS_TOPIC, 50), (META_TOPIC, 1)]
+            [(SCENE_TOPIC, 50), (SWARM_STATE_TOPIC, 50), (METRICS_TOPIC, 50), (TF_TOPIC, 50), (META_TOPIC, 1)]
                 .into_iter()
                 .map(|(topic, n)| (topic.to_string(), n))
                 .collect();
         assert_eq!(counts, expected);
 
         let summary = mcap::Summary::read(&bytes).expect("readable").expect("a summary section");
-        assert_eq!(summary.stats.as_ref().map(|s| s.message_count), Some(151));
-        assert_eq!(summary.channels.len(), 4);
+        assert_eq!(summary.stats.as_ref().map(|s| s.message_count), Some(201));
+        assert_eq!(summary.channels.len(), 5);
         assert!(!summary.chunk_indexes.is_empty());
         let mut indexed = 0;
         for chunk in &summary.chunk_indexes {
@@ -535,7 +570,7 @@ mod tests {
             let indexes = summary.read_message_indexes(&bytes, chunk).expect("message indexes");
             indexed += indexes.values().map(Vec::len).sum::<usize>();
         }
-        assert_eq!(indexed, 151);
+        assert_eq!(indexed, 201);
         let index = summary.metadata_indexes.first().expect("a metadata index");
         let metadata = mcap::read::metadata(&bytes, index).expect("the metadata record");
         assert_eq!(metadata.name, METADATA_NAME);
@@ -568,15 +603,18 @@ mod tests {
         frames[0] = non_finite_frame();
         frames[3].metrics.formation_error = None;
         let stats = record(&path, &meta, &frames);
-        assert_eq!(stats.messages, 1 + 3 * 20);
+        assert_eq!(stats.messages, 1 + 4 * 20);
         let bytes = std::fs::read(&path).expect("read back");
         let mut k = BTreeMap::<String, usize>::new();
         for message in mcap::MessageStream::new(&bytes).expect("an MCAP file") {
             let message = message.expect("a valid message");
             let (channel, schema) = (&message.channel, message.channel.schema.as_ref().expect("a schema"));
             assert_eq!((channel.message_encoding.as_str(), schema.encoding.as_str()), ("protobuf", "protobuf"));
-            let expected_descriptors =
-                if channel.topic == SCENE_TOPIC { SCENE_DESCRIPTORS } else { FORMATION_DESCRIPTORS };
+            let expected_descriptors = match channel.topic.as_str() {
+                SCENE_TOPIC => SCENE_DESCRIPTORS,
+                TF_TOPIC => TF_DESCRIPTORS,
+                _ => FORMATION_DESCRIPTORS,
+            };
             assert_eq!(schema.data.as_ref(), expected_descriptors);
             let i = *k.entry(channel.topic.clone()).and_modify(|i| *i += 1).or_default();
             let frame = &frames[i];
@@ -584,6 +622,15 @@ mod tests {
                 SWARM_STATE_TOPIC => serde_json::to_value(SwarmState::new(frame, &meta.term_names)),
                 METRICS_TOPIC => serde_json::to_value(Metrics::new(frame.time, &frame.metrics)),
                 META_TOPIC => serde_json::to_value(&meta),
+                TF_TOPIC => {
+                    // foxglove.FrameTransforms: one `transforms` (1) field per agent with a finite pose
+                    let transforms = super::super::protobuf::fields(&message.data).count();
+                    assert_eq!(
+                        transforms,
+                        frame.agents.iter().filter(|a| a.position.iter().all(|x| x.is_finite())).count()
+                    );
+                    continue;
+                }
                 _ => {
                     // foxglove.SceneUpdate: one `entities` (2) field per agent, `id` (3) `agent/<i>`
                     let entities: Vec<_> =
@@ -657,9 +704,9 @@ mod tests {
             assert!(error.to_string().contains(&path.display().to_string()), "{error}");
         }
         recorder.write(&frames(3, 3)[2]).expect("a fitting frame is still accepted");
-        assert_eq!(recorder.finish().expect("finish").messages, 1 + 3 * 2);
+        assert_eq!(recorder.finish().expect("finish").messages, 1 + 4 * 2);
         let bytes = std::fs::read(&path).expect("read back");
-        assert_eq!(mcap::MessageStream::new(&bytes).expect("an MCAP file").count(), 7);
+        assert_eq!(mcap::MessageStream::new(&bytes).expect("an MCAP file").count(), 9);
         std::fs::remove_file(&path).expect("remove");
     }
 
@@ -697,7 +744,7 @@ mod tests {
     fn writes_the_python_reader_fixture() {
         let path = std::env::temp_dir().join("formation_record_test.mcap");
         let stats = record(&path, &meta(3), &frames(50, 3));
-        assert_eq!(stats.messages, 151);
+        assert_eq!(stats.messages, 201);
 
         let ten = temp_path("ten-agents");
         let stats = record(&ten, &meta(10), &frames(1000, 10));

@@ -196,6 +196,7 @@ mod tests {
             position: [i, 2.0 * i, 3.0 * i],
             velocity: [1.0, 0.0, f64::NAN],
             attitude: [0.0, 0.1, 0.2],
+            orientation: [0.0, 0.0, 0.0, 1.0],
             command: [4.0, 5.0, 6.0],
             effort: 2.5,
             terms: vec![[1.0, 1.0, 1.0], [i, -i, 0.5]],

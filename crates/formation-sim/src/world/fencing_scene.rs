@@ -10,9 +10,14 @@ use super::{ObstacleConfig, Obstacles, TargetConfig};
 use crate::ConfigError;
 use crate::agent::TickRecord;
 use crate::metrics::{FencingBounds, FencingMetrics, FencingStep};
+use crate::record::{RecordError, Recorder, SceneObject, SceneShape};
 use crate::run_event::RunEvent;
 use crate::scenario::Scenario;
 use crate::summary::Summary;
+
+/// Drawn radius of the target in the log's scene [m].
+const TARGET_RADIUS: f64 = 2.0;
+const TARGET_COLOR: [f64; 4] = [1.0, 0.2, 0.2, 1.0];
 
 /// Target, obstacles, readings and metrics of a P3 run.
 #[derive(Clone, Debug)]
@@ -152,6 +157,21 @@ impl WorldExtension for FencingScene {
 
     fn sample(&mut self, step: &StepState<'_>) {
         FencingScene::sample(self, step.time, step.positions, step.velocities, step.ticks, step.inputs);
+    }
+
+    /// Draws the obstacles once, at the first frame, and the target at every frame.
+    fn record(&self, t: f64, recorder: &mut Recorder) -> Result<(), RecordError> {
+        if recorder.frames_written() == 1 {
+            recorder.write_objects(t, &self.obstacles.scene_objects())?;
+        }
+        let target = SceneObject {
+            id: "target".into(),
+            shape: SceneShape::Ball { radius: TARGET_RADIUS },
+            position: self.target.at(t).position.into(),
+            orientation: [0.0, 0.0, 0.0, 1.0],
+            color: TARGET_COLOR,
+        };
+        recorder.write_objects(t, &[target])
     }
 
     fn summarise(&self, scenario: &Scenario, summary: Summary) -> Summary {

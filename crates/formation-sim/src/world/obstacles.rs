@@ -4,11 +4,22 @@
 //! drone's centre to the surface, unit normal from the obstacle towards the drone).
 
 use crate::ConfigError;
+use crate::record::{SceneObject, SceneShape};
 pub use crate::scenario::obstacle_config::{ObstacleConfig, ShapeConfig};
 use formation_core::{ObstacleReading, Vec3};
 use parry3d_f64::math::{Pose, Vector};
 use parry3d_f64::query::PointQuery;
 use parry3d_f64::shape::{Ball, Capsule, ConvexPolyhedron, Cuboid, Cylinder};
+
+/// Subdivisions of a capsule's drawn mesh around and along it.
+const MESH_SUBDIVISIONS: u32 = 16;
+const OBSTACLE_COLOR: [f64; 4] = [0.55, 0.55, 0.6, 0.8];
+
+/// The triangles of `mesh` (vertices and index triples, local coordinates) in world coordinates.
+fn triangles((vertices, faces): (Vec<Vector>, Vec<[u32; 3]>), pose: &Pose) -> SceneShape {
+    let world = |i: u32| -> [f64; 3] { (*pose * vertices[i as usize]).into() };
+    SceneShape::Triangles(faces.iter().flat_map(|f| f.map(world)).collect())
+}
 
 #[derive(Clone, Debug)]
 enum Shape {
@@ -166,6 +177,37 @@ impl Obstacles {
             Shape::Capsule(s) => s.distance_to_point(pose, pt, false),
             Shape::Convex(s) => s.distance_to_point(pose, pt, false),
         }
+    }
+
+    /// The obstacles as the log draws them: `obstacle/<k>` in its own shape and pose (a
+    /// capsule or a convex mesh as its triangles).
+    pub fn scene_objects(&self) -> Vec<SceneObject> {
+        self.items
+            .iter()
+            .enumerate()
+            .map(|(k, (shape, pose))| {
+                let mut pose = *pose;
+                let drawn = match shape {
+                    Shape::Ball(b) => SceneShape::Ball { radius: b.radius },
+                    Shape::Cuboid(c) => SceneShape::Cuboid { half_extents: c.half_extents.into() },
+                    Shape::Cylinder(c) => {
+                        // back from parry's local y axis to the scenario's (and Foxglove's) z
+                        pose *= Pose::new(Vector::ZERO, Vector::new(-std::f64::consts::FRAC_PI_2, 0.0, 0.0));
+                        SceneShape::Cylinder { radius: c.radius, half_height: c.half_height }
+                    }
+                    Shape::Capsule(c) => triangles(c.to_trimesh(MESH_SUBDIVISIONS, MESH_SUBDIVISIONS), &pose),
+                    Shape::Convex(c) => triangles(c.to_trimesh(), &pose),
+                };
+                let q = pose.rotation;
+                SceneObject {
+                    id: format!("obstacle/{k}"),
+                    shape: drawn,
+                    position: pose.translation.into(),
+                    orientation: [q.x, q.y, q.z, q.w],
+                    color: OBSTACLE_COLOR,
+                }
+            })
+            .collect()
     }
 
     /// The readings a drone at `p` gets: obstacles whose surface is within `range` [m].

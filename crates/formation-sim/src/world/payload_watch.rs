@@ -16,6 +16,7 @@ use crate::plant::{AnyPlant, Environment};
 use crate::record::{PayloadFrame, RecordError, Recorder};
 use crate::scenario::Scenario;
 use crate::summary::Summary;
+use crate::world::load_scene::load_objects;
 use crate::world::{StepState, WorldExtension};
 
 /// The watch of one run.
@@ -40,6 +41,10 @@ pub struct PayloadWatch {
     attitude_outside: usize,
     position_sq: f64,
     attitude_sq: f64,
+    /// the drones at the last sample, the cables' upper ends in the log's scene
+    drones: Vec<Vec3<f64>>,
+    /// the largest cable tension so far [N], the red end of the scene's colour scale
+    max_tension: f64,
 }
 
 fn term(tick: &TickRecord, name: &str) -> Option<Vec3<f64>> {
@@ -76,6 +81,8 @@ impl PayloadWatch {
             attitude_outside: 0,
             position_sq: 0.0,
             attitude_sq: 0.0,
+            drones: Vec::with_capacity(n),
+            max_tension: 0.0,
         }
     }
 
@@ -99,6 +106,9 @@ impl PayloadWatch {
     ) {
         let AnyPlant::SlungLoad(p) = plant else { return };
         let r = p.reading(t, x, inputs, env);
+        self.drones.clear();
+        self.drones.extend_from_slice(positions);
+        self.max_tension = r.tensions.iter().copied().filter(|f| f.is_finite()).fold(self.max_tension, f64::max);
         self.watch_drones(t, &r, positions, ticks);
         self.watch_reading(t, r);
     }
@@ -229,10 +239,9 @@ impl WorldExtension for PayloadWatch {
     }
 
     fn record(&self, t: f64, recorder: &mut Recorder) -> Result<(), RecordError> {
-        match self.frame(t) {
-            Some(p) => recorder.write_payload(&p),
-            None => Ok(()),
-        }
+        let Some(p) = self.frame(t) else { return Ok(()) };
+        recorder.write_payload(&p)?;
+        recorder.write_objects(t, &load_objects(&p, &self.drones, self.max_tension))
     }
 
     fn summarise(&self, scenario: &Scenario, summary: Summary) -> Summary {
