@@ -23,6 +23,7 @@ EXPECTED_CHANNELS = {
     "/swarm/state": "formation.SwarmState",
     "/metrics": "formation.Metrics",
     "/meta": "formation.Meta",
+    "/tf": "foxglove.FrameTransforms",
 }
 # written only by runs that carry a slung load (P2): one message per frame
 OPTIONAL_CHANNELS = {
@@ -186,7 +187,7 @@ def foxglove_parse_problem(schema, at=""):
     return None
 
 
-def test_four_channels_with_schema_names_and_encodings(log):
+def test_five_channels_with_schema_names_and_encodings(log):
     channels = log["summary"].channels.values()
     schemas = log["summary"].schemas
     found = {c.topic: (schemas[c.schema_id].name, schemas[c.schema_id].encoding, c.message_encoding) for c in channels}
@@ -268,15 +269,17 @@ def test_swarm_state_rows_have_shape_n_by_3(log):
             assert len(state[field]) == n and all(isinstance(b, bool) for b in state[field]), field
 
 
-def test_scene_has_one_entity_with_spheres_per_agent(log):
+def test_scene_has_one_entity_with_spheres_per_agent_then_the_objects(log):
     m = meta(log)
     n, d = m["agent_count"], m["safety_distance"]
     scenes = by_topic(log, "/scene")
     assert scenes
     for message, scene in scenes:
         assert scene["deletions"] == []
-        entities = scene["entities"]
+        # the agents first, then the world's objects (obstacles, a target, a load and its cables)
+        entities, objects = scene["entities"][:n], scene["entities"][n:]
         assert [e["id"] for e in entities] == [f"agent/{i}" for i in range(n)]
+        assert not any(o["id"].startswith("agent/") for o in objects)
         for e in entities:
             assert e["frame_id"] == "world"
             assert e["timestamp"]["sec"] * 10**9 + e["timestamp"]["nsec"] == message.log_time

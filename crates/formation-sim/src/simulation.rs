@@ -659,7 +659,11 @@ impl Simulation {
             link_count: self.network.link_count(),
         };
         if let Some(r) = self.recorder.as_mut() {
-            r.write(&Frame { time: t, agents, metrics })?;
+            let mut objects = Vec::new();
+            for e in &self.extensions {
+                e.scene_objects(t, r.frames_written() == 0, &mut objects);
+            }
+            r.write_with_objects(&Frame { time: t, agents, metrics }, &objects)?;
             for e in &self.extensions {
                 e.record(t, r)?;
             }

@@ -196,6 +196,12 @@ impl Recorder {
     /// `disturbance_error` per agent, a `min_pair` of agent indices, and a time later than
     /// the previous frame's (after rounding to nanoseconds).
     pub fn write(&mut self, frame: &Frame) -> Result<(), RecordError> {
+        self.write_with_objects(frame, &[])
+    }
+
+    /// [`Recorder::write`], with the world's `objects` (obstacles, a target, a load) drawn in
+    /// the frame's `/scene` after the agents.
+    pub fn write_with_objects(&mut self, frame: &Frame, objects: &[SceneObject]) -> Result<(), RecordError> {
         let log_time = self.check(frame).map_err(|reason| RecordError::InvalidFrame {
             path: self.sink.path.clone(),
             time: frame.time,
@@ -206,9 +212,11 @@ impl Recorder {
             sink.message(channels.meta, META_TOPIC, 0, 0, meta)?;
         }
         let sequence = self.frames;
-        let scene = scene_update(frame, meta.safety_distance, Stamp::from_nanos(log_time));
+        let stamp = Stamp::from_nanos(log_time);
+        let mut scene = scene_update(frame, meta.safety_distance, stamp);
+        scene.entities.extend(objects_update(objects, stamp).entities);
         sink.message(channels.scene, SCENE_TOPIC, sequence, log_time, &scene)?;
-        let transforms = frame_transforms(frame, Stamp::from_nanos(log_time));
+        let transforms = frame_transforms(frame, stamp);
         sink.message(channels.tf, TF_TOPIC, sequence, log_time, &transforms)?;
         let state = SwarmState::new(frame, &meta.term_names);
         sink.message(channels.state, SWARM_STATE_TOPIC, sequence, log_time, &state)?;
@@ -242,17 +250,6 @@ impl Recorder {
             }
         };
         self.sink.message(channel, PAYLOAD_TOPIC, self.frames.wrapping_sub(1), log_time, payload)
-    }
-
-    /// Adds or replaces `objects` in `/scene` at the time of the frame just written (a
-    /// second `foxglove.SceneUpdate` of that time: obstacles once, a target or a load every frame).
-    pub fn write_objects(&mut self, time: f64, objects: &[SceneObject]) -> Result<(), RecordError> {
-        let Some(log_time) = nanos(time).filter(|t| Some(*t) == self.last_nanos) else {
-            let reason = "scene objects go with the frame just written, at its time".to_string();
-            return Err(RecordError::InvalidFrame { path: self.sink.path.clone(), time, reason });
-        };
-        let update = objects_update(objects, Stamp::from_nanos(log_time));
-        self.sink.message(self.channels.scene, SCENE_TOPIC, self.frames.wrapping_sub(1), log_time, &update)
     }
 
     /// Number of frames written so far.

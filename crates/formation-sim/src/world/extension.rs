@@ -10,7 +10,7 @@ use formation_core::{Actuation, ObstacleReading, TargetReading, Vec3};
 use super::Disturbances;
 use crate::agent::TickRecord;
 use crate::plant::AnyPlant;
-use crate::record::{RecordError, Recorder};
+use crate::record::{RecordError, Recorder, SceneObject};
 use crate::scenario::Scenario;
 use crate::summary::Summary;
 
@@ -64,6 +64,12 @@ pub trait WorldExtension: Send {
     /// Samples the extension's metrics on the step's true state.
     fn sample(&mut self, step: &StepState<'_>) {
         let _ = step;
+    }
+
+    /// Adds what the log's `/scene` draws of the extension at `t` to `objects`; `first` is
+    /// the run's first recorded frame, where objects that never move are drawn.
+    fn scene_objects(&self, t: f64, first: bool, objects: &mut Vec<SceneObject>) {
+        let _ = (t, first, objects);
     }
 
     /// Writes the extension's frame of the step at `t` to the log, if it has one.

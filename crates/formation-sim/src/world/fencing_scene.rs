@@ -10,7 +10,7 @@ use super::{ObstacleConfig, Obstacles, TargetConfig};
 use crate::ConfigError;
 use crate::agent::TickRecord;
 use crate::metrics::{FencingBounds, FencingMetrics, FencingStep};
-use crate::record::{RecordError, Recorder, SceneObject, SceneShape};
+use crate::record::{SceneObject, SceneShape};
 use crate::run_event::RunEvent;
 use crate::scenario::Scenario;
 use crate::summary::Summary;
@@ -160,18 +160,17 @@ impl WorldExtension for FencingScene {
     }
 
     /// Draws the obstacles once, at the first frame, and the target at every frame.
-    fn record(&self, t: f64, recorder: &mut Recorder) -> Result<(), RecordError> {
-        if recorder.frames_written() == 1 {
-            recorder.write_objects(t, &self.obstacles.scene_objects())?;
+    fn scene_objects(&self, t: f64, first: bool, objects: &mut Vec<SceneObject>) {
+        if first {
+            objects.extend(self.obstacles.scene_objects());
         }
-        let target = SceneObject {
+        objects.push(SceneObject {
             id: "target".into(),
             shape: SceneShape::Ball { radius: TARGET_RADIUS },
             position: self.target.at(t).position.into(),
             orientation: [0.0, 0.0, 0.0, 1.0],
             color: TARGET_COLOR,
-        };
-        recorder.write_objects(t, &[target])
+        });
     }
 
     fn summarise(&self, scenario: &Scenario, summary: Summary) -> Summary {

@@ -13,7 +13,7 @@ use crate::agent::TickRecord;
 pub use crate::metrics::payload_summary::{MAX_SLACK_EVENTS, PayloadSummary, SlackEvent};
 use crate::plant::slung_load_reading::SlungLoadReading;
 use crate::plant::{AnyPlant, Environment};
-use crate::record::{PayloadFrame, RecordError, Recorder};
+use crate::record::{PayloadFrame, RecordError, Recorder, SceneObject};
 use crate::scenario::Scenario;
 use crate::summary::Summary;
 use crate::world::load_scene::load_objects;
@@ -239,9 +239,17 @@ impl WorldExtension for PayloadWatch {
     }
 
     fn record(&self, t: f64, recorder: &mut Recorder) -> Result<(), RecordError> {
-        let Some(p) = self.frame(t) else { return Ok(()) };
-        recorder.write_payload(&p)?;
-        recorder.write_objects(t, &load_objects(&p, &self.drones, self.max_tension))
+        match self.frame(t) {
+            Some(p) => recorder.write_payload(&p),
+            None => Ok(()),
+        }
+    }
+
+    /// Draws the load and its cables at every frame.
+    fn scene_objects(&self, t: f64, _first: bool, objects: &mut Vec<SceneObject>) {
+        if let Some(p) = self.frame(t) {
+            objects.extend(load_objects(&p, &self.drones, self.max_tension));
+        }
     }
 
     fn summarise(&self, scenario: &Scenario, summary: Summary) -> Summary {
