@@ -114,6 +114,26 @@ pub fn run_campaign(
     Ok(CampaignResult { rows, resumed, files: std::iter::once(csv).chain(files).collect() })
 }
 
+/// Runs the runs of `c` whose grid indices lie in `indices` on `jobs` threads (0: every
+/// core) and returns their rows in grid order, without writing a file: the rows of any
+/// split of the grid, put together, are those of the whole campaign (each run's seed and
+/// values come from its index alone), which is what lets callers farm chunks out to other
+/// processes or machines. Once `stop()` is true no run starts and running ones give up
+/// between two steps (rows [`run_row::STOPPED`]), so a caller interrupted can return at once.
+pub fn run_rows(
+    c: &Campaign,
+    indices: std::ops::Range<usize>,
+    jobs: usize,
+    stop: &(dyn Fn() -> bool + Sync),
+) -> Result<Vec<RunRow>, String> {
+    let runs: Vec<RunPoint> = c.runs().into_iter().filter(|r| indices.contains(&r.index)).collect();
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs).build().map_err(|e| e.to_string())?;
+    let mut rows: Vec<RunRow> =
+        pool.install(|| runs.par_iter().map(|r| run_row::run_point_until(c, r, None, stop)).collect());
+    rows.sort_by_key(|r| r.index);
+    Ok(rows)
+}
+
 /// Writes `campaign.md` and `campaign.html` into `out`.
 fn write_tables(c: &Campaign, ids: &[String], rows: &[RunRow], out: &Path) -> Result<Vec<PathBuf>, String> {
     let md = out.join("campaign.md");
@@ -122,4 +142,41 @@ fn write_tables(c: &Campaign, ids: &[String], rows: &[RunRow], out: &Path) -> Re
         std::fs::write(path, text).map_err(|e| format!("{}: {e}", path.display()))?;
     }
     Ok(vec![md, page])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// P0 over two loss values x two seeds of half a second.
+    fn p0() -> Campaign {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/p0_collision_free_formation.toml");
+        let text = std::fs::read_to_string(&path).expect("scenario");
+        let axes = vec![Axis::parse("network.loss_probability=0,0.3").expect("axis")];
+        Campaign::new("p0", text, axes, 2, Some(0.5)).expect("campaign")
+    }
+
+    /// A row without its wall time (the one machine-dependent cell).
+    fn timeless(mut r: RunRow) -> RunRow {
+        r.wall_time = 0.0;
+        r
+    }
+
+    #[test]
+    fn any_split_of_the_grid_gives_the_rows_of_the_whole() {
+        let c = p0();
+        let never = || false;
+        let whole: Vec<RunRow> = run_rows(&c, 0..4, 2, &never).expect("rows").into_iter().map(timeless).collect();
+        assert_eq!(whole.iter().map(|r| r.index).collect::<Vec<_>>(), [0, 1, 2, 3]);
+        let mut parts = run_rows(&c, 0..1, 1, &never).expect("rows");
+        parts.extend(run_rows(&c, 1..4, 1, &never).expect("rows"));
+        assert_eq!(parts.into_iter().map(timeless).collect::<Vec<_>>(), whole);
+        assert!(whole.iter().all(|r| r.end == RunEnd::Completed));
+    }
+
+    #[test]
+    fn a_stop_ends_the_runs_as_stopped() {
+        let rows = run_rows(&p0(), 0..2, 1, &|| true).expect("rows");
+        assert!(rows.iter().all(|r| r.end == RunEnd::Failed(run_row::STOPPED.into())));
+    }
 }

@@ -76,8 +76,14 @@ fn metric(summary: &serde_json::Value, pointer: &str) -> f64 {
 
 /// Runs point `r` of `c` (recorded to `log_dir/run-<index>.mcap` when given).
 pub fn run_point(c: &Campaign, r: &RunPoint, log_dir: Option<&Path>) -> RunRow {
+    run_point_until(c, r, log_dir, &|| false)
+}
+
+/// [`run_point`] that gives up between two steps once `stop()` is true: the row then says
+/// `failed` with [`STOPPED`] (a caller that stops discards its rows).
+pub fn run_point_until(c: &Campaign, r: &RunPoint, log_dir: Option<&Path>, stop: &(dyn Fn() -> bool + Sync)) -> RunRow {
     let started = Instant::now();
-    let (end, summary) = match simulate(c, r, log_dir) {
+    let (end, summary) = match simulate(c, r, log_dir, stop) {
         Ok(done) => done,
         Err(e) => (RunEnd::Failed(e), None),
     };
@@ -101,13 +107,33 @@ pub fn run_point(c: &Campaign, r: &RunPoint, log_dir: Option<&Path>) -> RunRow {
     }
 }
 
+/// Why a run stopped by its caller failed.
+pub const STOPPED: &str = "stopped before its end";
+
+/// Steps `sim` to its end (true), or until `stop()` says to give up (false).
+fn run_to_end(sim: &mut Simulation, stop: &(dyn Fn() -> bool + Sync)) -> Result<bool, SimError> {
+    while !sim.is_finished() {
+        if stop() {
+            return Ok(false);
+        }
+        sim.step()?;
+    }
+    Ok(true)
+}
+
 /// Builds and runs the simulation of `r`: how it ended and its summary.
-fn simulate(c: &Campaign, r: &RunPoint, log_dir: Option<&Path>) -> Result<(RunEnd, Option<Summary>), String> {
+fn simulate(
+    c: &Campaign,
+    r: &RunPoint,
+    log_dir: Option<&Path>,
+    stop: &(dyn Fn() -> bool + Sync),
+) -> Result<(RunEnd, Option<Summary>), String> {
     let scenario = c.scenario(r)?;
     let log = log_dir.map(|d| d.join(format!("run-{}.mcap", r.index)));
     let mut sim = Simulation::new(scenario, &c.label(r), RunOptions { log }).map_err(|e| e.to_string())?;
-    let end = match sim.run(&mut |_, _| {}) {
-        Ok(()) => RunEnd::Completed,
+    let end = match run_to_end(&mut sim, stop) {
+        Ok(true) => RunEnd::Completed,
+        Ok(false) => RunEnd::Failed(STOPPED.into()),
         Err(SimError::Diverged { time, agent, reason }) => {
             RunEnd::Diverged { time, reason: format!("agent {agent}: {reason}") }
         }
