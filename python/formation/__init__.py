@@ -54,6 +54,8 @@ from ._formation import (
     AuxiliarySystem,
 )
 
+from ._campaign import MissingDependencyError, campaign, read_campaign_csv
+
 __version__: str = _formation.__version__
 
 
@@ -71,6 +73,7 @@ __all__ = [
     "FormationError",
     "Log",
     "LogError",
+    "MissingDependencyError",
     "ParameterError",
     "RunResult",
     "Scenario",
@@ -78,6 +81,8 @@ __all__ = [
     "Simulation",
     "SimulationError",
     "UnknownScenarioError",
+    "campaign",
+    "read_campaign_csv",
     "read_log",
     "run",
     "saturate_norm",

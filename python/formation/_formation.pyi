@@ -124,6 +124,26 @@ def run(
 ) -> Dict[str, Any]:
     """Runs ``scenario`` to its end; the raw dict that ``formation.run`` wraps."""
 
+def campaign_plan(
+    scenario: Scenario,
+    vary: List[Tuple[str, Any]],
+    *,
+    seeds: int,
+    duration: Optional[float] = None,
+    perturb: Optional[str] = None,
+) -> Tuple[int, str]: ...
+def campaign_rows(
+    scenario: Scenario,
+    vary: List[Tuple[str, Any]],
+    *,
+    seeds: int,
+    start: int,
+    stop: int,
+    jobs: int = 0,
+    duration: Optional[float] = None,
+    perturb: Optional[str] = None,
+) -> List[str]: ...
+
 class Simulation:
     """A simulation stepped from Python, gym-like.
 

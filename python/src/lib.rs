@@ -7,6 +7,7 @@
 use pyo3::prelude::*;
 
 mod blocks;
+mod campaign;
 mod checkout;
 mod convert;
 mod env_support;
@@ -34,6 +35,8 @@ fn _formation(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(scenario::shipped_scenario_text, m)?)?;
     m.add_class::<sim::Simulation>()?;
     m.add_function(wrap_pyfunction!(run::run, m)?)?;
+    m.add_function(wrap_pyfunction!(campaign::campaign_plan, m)?)?;
+    m.add_function(wrap_pyfunction!(campaign::campaign_rows, m)?)?;
     m.add_class::<blocks::Eso>()?;
     m.add_class::<blocks::BarrierPotential>()?;
     m.add_class::<blocks::AntiWindup>()?;
