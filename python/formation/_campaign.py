@@ -58,7 +58,14 @@ def _axes(vary: Optional[Mapping[str, Values]]) -> List[Tuple[str, Any]]:
         return []
     if not isinstance(vary, Mapping):
         raise _formation.ArgumentError("`vary` must be a dict {key path: values}")
-    return [(k, v if isinstance(v, str) else list(v) if not hasattr(v, "tolist") else v.tolist()) for k, v in vary.items()]
+    return [(k, _values(v)) for k, v in vary.items()]
+
+
+def _values(v: Values) -> Any:
+    """One key's values: the CLI's text as it is, a numpy array or any sequence as a list."""
+    if isinstance(v, (str, bool, int, float)):
+        return v if isinstance(v, str) else [v]
+    return v.tolist() if hasattr(v, "tolist") else list(v)
 
 
 def _perturb(perturb: Union[None, str, Mapping[str, float]]) -> Optional[str]:

@@ -62,19 +62,25 @@ def test_rows_are_in_grid_order_seed_fastest(p0, local):
     assert set(local["status"]) == {"completed"}
 
 
+def _timeless(lines):
+    """CSV lines without their last cell, the wall time."""
+    return [line.rsplit(",", 1)[0] for line in lines]
+
+
 def test_any_split_of_the_grid_gives_the_same_lines(p0):
     vary = list(VARY.items())
     runs, _ = _formation.campaign_plan(p0, vary, seeds=SEEDS, duration=DURATION)
     args = dict(seeds=SEEDS, duration=DURATION, jobs=1)
     whole = _formation.campaign_rows(p0, vary, start=0, stop=runs, **args)
     parts = [_formation.campaign_rows(p0, vary, start=a, stop=min(a + 3, runs), **args) for a in range(0, runs, 3)]
-    cut = lambda lines: [line.rsplit(",", 1)[0] for line in lines]  # noqa: E731 (without the wall time)
-    assert cut([line for part in parts for line in part]) == cut(whole)
+    assert _timeless([line for part in parts for line in part]) == _timeless(whole)
 
 
 def test_ranges_as_on_the_command_line(p0):
     frame = formation.campaign(p0, {"network.loss_probability": "0:0.2:3"}, duration=0.5)
     assert list(frame["network.loss_probability"]) == [0, 0.1, 0.2]
+    one = formation.campaign(p0, {"network.loss_probability": 0.1}, duration=0.5)
+    assert list(one["network.loss_probability"]) == [0.1]
 
 
 def test_a_real_local_ray_gives_the_local_rows(p0, local):
