@@ -59,14 +59,14 @@ fn build(
     let axes = vary.iter().map(|item| axis(&item)).collect::<PyResult<Vec<_>>>()?;
     let perturbation = perturb.map(Perturbation::parse).transpose().map_err(|e| argument_error("perturb", e, false))?;
     let c = Campaign::new(&scenario.source, scenario.inner.to_toml(), axes, seeds, duration)
-        .map_err(|e| ArgumentError::new_err(e))?;
+        .map_err(ArgumentError::new_err)?;
     Ok(c.with_perturbation(perturbation.unwrap_or_default()))
 }
 
 /// A campaign's refusal: `ScenarioError` naming the varied key it comes from, when one.
 fn refused(c: &Campaign, message: String) -> PyErr {
-    match c.axes.iter().find(|a| message.contains(&format!("`{}`", a.key)) || message.contains(&a.key)) {
-        Some(a) => vary_error(&a.key.clone(), message),
+    match c.axes.iter().find(|a| message.contains(a.key.as_str())) {
+        Some(a) => vary_error(&a.key, message),
         None => ScenarioError::new_err(message),
     }
 }

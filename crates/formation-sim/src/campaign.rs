@@ -156,22 +156,24 @@ mod tests {
         Campaign::new("p0", text, axes, 2, Some(0.5)).expect("campaign")
     }
 
-    /// A row without its wall time (the one machine-dependent cell).
-    fn timeless(mut r: RunRow) -> RunRow {
+    /// A row without its wall time (the one machine-dependent cell), as text so that the
+    /// NaN of a metric the run lacks compares equal to itself.
+    fn timeless(mut r: RunRow) -> String {
         r.wall_time = 0.0;
-        r
+        format!("{r:?}")
     }
 
     #[test]
     fn any_split_of_the_grid_gives_the_rows_of_the_whole() {
         let c = p0();
         let never = || false;
-        let whole: Vec<RunRow> = run_rows(&c, 0..4, 2, &never).expect("rows").into_iter().map(timeless).collect();
-        assert_eq!(whole.iter().map(|r| r.index).collect::<Vec<_>>(), [0, 1, 2, 3]);
+        let rows = run_rows(&c, 0..4, 2, &never).expect("rows");
+        assert_eq!(rows.iter().map(|r| r.index).collect::<Vec<_>>(), [0, 1, 2, 3]);
+        assert!(rows.iter().all(|r| r.end == RunEnd::Completed));
+        let whole: Vec<String> = rows.into_iter().map(timeless).collect();
         let mut parts = run_rows(&c, 0..1, 1, &never).expect("rows");
         parts.extend(run_rows(&c, 1..4, 1, &never).expect("rows"));
         assert_eq!(parts.into_iter().map(timeless).collect::<Vec<_>>(), whole);
-        assert!(whole.iter().all(|r| r.end == RunEnd::Completed));
     }
 
     #[test]
