@@ -13,7 +13,7 @@ use formation_core::observer::{Eso, EsoGainForm, EsoParams};
 use formation_core::performance::{Envelope, EnvelopeKind, EnvelopeParams, ErrorSide, transform_error};
 use formation_core::potential::{BarrierParams, BarrierPotential};
 use formation_core::potential::{
-    CollisionConnectivity, CollisionConnectivityParams, ObstaclePotential, ObstaclePotentialParams,
+    CollisionConnectivity, CollisionConnectivityParams, ObstaclePotential, ObstaclePotentialParams, PairPotentialForm,
 };
 use formation_core::saturation::AuxiliarySystem;
 use formation_core::saturation::{AntiWindup, AntiWindupParams, saturate_norm};
@@ -135,6 +135,7 @@ fn collision_case(attraction: bool) -> Value {
         avoidance_radius,
         sensing_range,
         attraction,
+        form: PairPotentialForm::RatioOfExponential,
     })
     .expect("valid collision/connectivity potential");
     let cases: Vec<Value> = (0..40)

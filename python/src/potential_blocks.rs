@@ -4,7 +4,7 @@
 //! results as in Rust.
 
 use formation_core::ObstacleReading;
-use formation_core::potential::{CollisionConnectivityParams, ObstaclePotentialParams};
+use formation_core::potential::{CollisionConnectivityParams, ObstaclePotentialParams, PairPotentialForm};
 use numpy::PyArray1;
 use pyo3::prelude::*;
 
@@ -26,7 +26,8 @@ impl CollisionConnectivity {
     #[new]
     #[pyo3(signature = (*, body_radius, avoidance_radius, sensing_range, attraction = true))]
     fn new(body_radius: f64, avoidance_radius: f64, sensing_range: f64, attraction: bool) -> PyResult<Self> {
-        let params = CollisionConnectivityParams { body_radius, avoidance_radius, sensing_range, attraction };
+        let form = PairPotentialForm::RatioOfExponential;
+        let params = CollisionConnectivityParams { body_radius, avoidance_radius, sensing_range, attraction, form };
         let inner = formation_core::potential::CollisionConnectivity::new(params).map_err(param_error)?;
         Ok(Self { inner })
     }

@@ -28,7 +28,7 @@ use formation_core::observation::TargetReading;
 use formation_core::observer::leader_estimator::LeaderEstimatorParams;
 use formation_core::observer::{EdoParams, FixedTimeDifferentiatorParams, TargetEstimate};
 use formation_core::performance::{EnvelopeKind, EnvelopeParams};
-use formation_core::potential::{CollisionConnectivityParams, ObstaclePotentialParams};
+use formation_core::potential::{CollisionConnectivityParams, ObstaclePotentialParams, PairPotentialForm};
 use formation_core::saturation::BoundaryLayer;
 use formation_core::signal::Schedule;
 use formation_core::{
@@ -264,6 +264,7 @@ pub fn p3_target_fencing<T: Real>() -> Option<TargetFencing<T>> {
             avoidance_radius: c(60.0),
             sensing_range: mu,
             attraction: true,
+            form: PairPotentialForm::ExponentOfRatio,
         },
         obstacle: ObstaclePotentialParams {
             body_radius: r_in,

@@ -55,4 +55,4 @@ pub use quadrotor_config::QuadrotorConfig;
 pub use quadrotor_control_config::{CascadePidConfig, DelaySynchronizationConfig, ReferenceConfig};
 pub use sensing::SensingConfig;
 pub use simulation_settings::SimulationSettings;
-pub use target_fencing_config::TargetFencingConfig;
+pub use target_fencing_config::{MarginOn, TargetFencingConfig};

@@ -203,6 +203,7 @@ mod tests {
     use super::*;
     use crate::math::cst;
     use crate::observation::{ObstacleReading, SensedNeighbour, TargetReading};
+    use crate::potential::PairPotentialForm;
     use crate::state::OwnState;
 
     fn params<T: Real>(actuator: FencingActuator<T>) -> TargetFencingParams<T> {
@@ -217,6 +218,7 @@ mod tests {
                 avoidance_radius: cst(20.0),
                 sensing_range: cst(100.0),
                 attraction: true,
+                form: PairPotentialForm::default(),
             },
             obstacle: ObstaclePotentialParams {
                 body_radius: cst(10.0),

@@ -108,6 +108,12 @@ pub trait ControllerKind: Send + Sync {
         None
     }
 
+    /// The factor about its centre by which every obstacle is enlarged in the readings the
+    /// controller senses (1: the obstacles as given; the true shapes always judge the run).
+    fn obstacle_inflation(&self) -> f64 {
+        1.0
+    }
+
     /// The load trajectory the controller carries a slung load along, if it carries one.
     fn load_reference(&self) -> Option<LoadTrajectoryParams<f64>> {
         None

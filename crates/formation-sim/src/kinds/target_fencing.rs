@@ -5,7 +5,7 @@ use super::controller_kind::{AgentContext, ControllerKind};
 use super::figure_set::FigureSet;
 use crate::ConfigError;
 use crate::agent::AgentController;
-use crate::scenario::{Scenario, TargetFencingConfig};
+use crate::scenario::{MarginOn, Scenario, TargetFencingConfig};
 
 impl ControllerKind for TargetFencingConfig {
     fn name(&self) -> &str {
@@ -31,6 +31,14 @@ impl ControllerKind for TargetFencingConfig {
 
     fn sensing_range(&self) -> Option<f64> {
         Some(self.sensing_range)
+    }
+
+    /// P3 eq. (20) read as `chi (r_in + r_o)`: the obstacles sensed enlarged by `chi`.
+    fn obstacle_inflation(&self) -> f64 {
+        match self.obstacle.margin_on {
+            MarginOn::Body => 1.0,
+            MarginOn::BodyAndObstacle => self.obstacle.margin,
+        }
     }
 
     fn check(&self, s: &Scenario) -> Result<(), ConfigError> {

@@ -24,7 +24,8 @@ pub fn extensions_of(s: &Scenario, kind: &dyn ControllerKind) -> Result<Vec<Box<
             inputs: plant.input_bounds(),
             envelope: plant.speed_envelope(),
         };
-        extensions.push(Box::new(FencingScene::new(target.clone(), &s.obstacles, s.agents.len(), bounds)?));
+        let scene = FencingScene::new(target.clone(), &s.obstacles, s.agents.len(), bounds)?;
+        extensions.push(Box::new(scene.sensing_inflated(&s.obstacles, kind.obstacle_inflation())?));
     }
     if let Some(cable_length) = plant.cable_length() {
         let offsets = s.agents.iter().map(|a| a.offset()).collect();

@@ -37,6 +37,24 @@ pub enum ShapeConfig {
     },
 }
 
+impl ShapeConfig {
+    /// The shape enlarged by `factor` about its local origin.
+    pub fn scaled(&self, factor: f64) -> Self {
+        let f = factor;
+        match self {
+            Self::Ball { radius } => Self::Ball { radius: radius * f },
+            Self::Cuboid { half_extents } => Self::Cuboid { half_extents: half_extents.map(|h| h * f) },
+            Self::Cylinder { half_height, radius } => {
+                Self::Cylinder { half_height: half_height * f, radius: radius * f }
+            }
+            Self::Capsule { half_height, radius } => Self::Capsule { half_height: half_height * f, radius: radius * f },
+            Self::ConvexMesh { points } => {
+                Self::ConvexMesh { points: points.iter().map(|p| p.map(|x| x * f)).collect() }
+            }
+        }
+    }
+}
+
 /// One `[[obstacles]]` entry.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -48,4 +66,11 @@ pub struct ObstacleConfig {
     pub rotation: [f64; 3],
     /// the shape
     pub shape: ShapeConfig,
+}
+
+impl ObstacleConfig {
+    /// The obstacle enlarged by `factor` about its centre (same pose).
+    pub fn scaled(&self, factor: f64) -> Self {
+        Self { shape: self.shape.scaled(factor), ..self.clone() }
+    }
 }

@@ -5,7 +5,7 @@ use formation_core::ParamError;
 use formation_core::control::{FencingActuator, TargetFencing, TargetFencingParams};
 use formation_core::graph::RangeWeightParams;
 use formation_core::observer::{FixedTimeDifferentiatorParams, TargetEstimate};
-use formation_core::potential::{CollisionConnectivityParams, ObstaclePotentialParams};
+use formation_core::potential::{CollisionConnectivityParams, ObstaclePotentialParams, PairPotentialForm};
 use serde::{Deserialize, Serialize};
 
 use super::target_config::TargetConfig;
@@ -22,6 +22,18 @@ fn one() -> f64 {
     1.0
 }
 
+/// Which distance P3 eq. (20)'s margin `chi` scales (docs/papers.md, P3).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MarginOn {
+    /// `chi r_in + r_o` from a sphere's centre: the barrier at a surface clearance `chi r_in`
+    #[default]
+    Body,
+    /// `chi (r_in + r_o)` from a sphere's centre: the drones sense every obstacle enlarged by
+    /// `chi` about its centre, the barrier at `chi r_in` from that enlarged surface
+    BodyAndObstacle,
+}
+
 /// The obstacle part of eq. (22).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -33,6 +45,9 @@ pub struct ObstacleAvoidanceConfig {
     /// `k_o` [m^2/s^2] (P3 gives none: 1)
     #[serde(default = "one")]
     pub gain: f64,
+    /// what `chi` scales: the body (`chi r_in + r_o`, default) or both radii (`chi (r_in + r_o)`)
+    #[serde(default)]
+    pub margin_on: MarginOn,
 }
 
 /// `[controller.target_fencing]`: P3 eq. (22).
@@ -58,6 +73,10 @@ pub struct TargetFencingConfig {
     /// keep the attractive (connectivity) branch; `false` is the ablation of P3 Figure 20b
     #[serde(default = "yes")]
     pub attraction: bool,
+    /// the reading of eq. (17): `exponent_of_ratio` (as printed, default) or
+    /// `ratio_of_exponential` (the earlier reconstruction)
+    #[serde(default)]
+    pub pair_potential: PairPotentialForm,
     /// obstacle avoidance (`margin` = chi, `varpi`, `gain` = k_o)
     pub obstacle: ObstacleAvoidanceConfig,
     /// fixed-time differentiator of eq. (8) (`alpha`, `beta`, `kappa`, `kappa_bar`, `substeps`)
@@ -113,6 +132,7 @@ impl TargetFencingConfig {
                 avoidance_radius: c.avoidance_radius,
                 sensing_range: c.sensing_range,
                 attraction: c.attraction,
+                form: c.pair_potential,
             },
             obstacle: ObstaclePotentialParams {
                 body_radius: c.body_radius,

@@ -19,6 +19,8 @@ use crate::summary::Summary;
 pub struct FencingScene {
     target: TargetConfig,
     obstacles: Obstacles,
+    /// what the drones sense: `obstacles`, or each enlarged about its centre
+    sensed: Obstacles,
     range: f64,
     readings: Vec<ObstacleReading<f64>>,
     clearances: Vec<f64>,
@@ -44,6 +46,7 @@ impl FencingScene {
         let count = obstacles.len();
         Ok(Self {
             target,
+            sensed: obstacles.clone(),
             obstacles,
             range: bounds.sensing_range,
             readings: Vec::new(),
@@ -55,9 +58,20 @@ impl FencingScene {
         })
     }
 
+    /// The drones sense every obstacle enlarged by `factor` about its centre (P3 eq. (20) read as
+    /// `chi (r_in + r_o)`: with `factor = chi` a sphere's barrier moves to that distance); the
+    /// true shapes still give the clearances and entries. `factor = 1` changes nothing.
+    pub fn sensing_inflated(mut self, obstacles: &[ObstacleConfig], factor: f64) -> Result<Self, ConfigError> {
+        if factor != 1.0 {
+            let scaled: Vec<ObstacleConfig> = obstacles.iter().map(|o| o.scaled(factor)).collect();
+            self.sensed = Obstacles::new(&scaled).map_err(|e| e.within("obstacles"))?;
+        }
+        Ok(self)
+    }
+
     /// What a drone at `p` measures of the target and senses of the obstacles at `t`.
     pub fn observe(&mut self, t: f64, p: &Vec3<f64>) -> (Option<TargetReading<f64>>, &[ObstacleReading<f64>]) {
-        self.obstacles.sense(p, self.range, &mut self.readings);
+        self.sensed.sense(p, self.range, &mut self.readings);
         (Some(TargetReading { position: self.target.at(t).position }), &self.readings)
     }
 
