@@ -13,6 +13,7 @@ mod common;
 
 use std::path::Path;
 
+use formation_sim::world::ForceFrame;
 use formation_sim::{RunOptions, Scenario, Simulation, Summary};
 
 /// Simulated seconds of every run (a scenario shorter than this runs to its end).
@@ -286,6 +287,33 @@ fn a_wind_left_unturned_is_caught() {
     let scenario = common::load("p0_collision_free_formation");
     let mut turned = scenario.rotated_about_vertical(90.0).unwrap_or_else(|e| panic!("{e}"));
     turned.disturbance.wind = scenario.disturbance.wind.clone();
+    let (a, _) = run(scenario);
+    let (b, _) = run(turned);
+    assert!(!differences(&a, &b, ROUNDED_TOLERANCE).is_empty());
+}
+
+#[test]
+fn a_wind_axis_force_turned_with_the_world_is_caught() {
+    // P0's forces are in the wind axes (d_i = R_i d_i0): they turn with each drone, so a turned
+    // world keeps them as they are; turning them as if inertial must show
+    let scenario = common::load("p0_collision_free_formation");
+    assert!(scenario.disturbance.forces.iter().all(|f| f.frame == ForceFrame::WindAxes));
+    let mut inertial = scenario.clone();
+    inertial.disturbance.forces.iter_mut().for_each(|f| f.frame = ForceFrame::Inertial);
+    let mut turned = inertial.rotated_about_vertical(90.0).unwrap_or_else(|e| panic!("{e}"));
+    turned.disturbance.forces.iter_mut().for_each(|f| f.frame = ForceFrame::WindAxes);
+    let (a, _) = run(scenario);
+    let (b, _) = run(turned);
+    assert!(!differences(&a, &b, ROUNDED_TOLERANCE).is_empty());
+}
+
+#[test]
+fn an_inertial_force_left_unturned_is_caught() {
+    // the same forces read as inertial must turn with the world
+    let mut scenario = common::load("p0_collision_free_formation");
+    scenario.disturbance.forces.iter_mut().for_each(|f| f.frame = ForceFrame::Inertial);
+    let mut turned = scenario.rotated_about_vertical(90.0).unwrap_or_else(|e| panic!("{e}"));
+    turned.disturbance.forces = scenario.disturbance.forces.clone();
     let (a, _) = run(scenario);
     let (b, _) = run(turned);
     assert!(!differences(&a, &b, ROUNDED_TOLERANCE).is_empty());

@@ -17,7 +17,7 @@ pub mod target;
 
 pub use crate::gust::one_minus_cosine;
 pub use agent_selector::AgentSelector;
-pub use disturbance::{DisturbanceConfig, Disturbances, ForceDisturbance, WindConfig};
+pub use disturbance::{DisturbanceConfig, Disturbances, ForceDisturbance, ForceFrame, WindConfig};
 pub use dryden::{DrydenConfig, DrydenFilter, DrydenParameters, DrydenStream, DrydenTurbulence, TurbulenceIntensity};
 pub use extension::{AgentReadings, StepState, WorldExtension};
 pub use fencing_scene::FencingScene;

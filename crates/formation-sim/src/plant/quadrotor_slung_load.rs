@@ -12,6 +12,7 @@ use std::sync::Mutex;
 
 use formation_core::{Actuation, OwnState, Vec3};
 
+use super::environment::total_force;
 use super::quadrotor::body_z;
 use super::{Environment, Plant, PlantFault};
 use crate::gust::one_minus_cosine;
@@ -143,7 +144,8 @@ impl QuadrotorSlungLoad {
             let xi = &x[i * D..(i + 1) * D];
             let u = self.realised(t, &inputs[i]);
             let m = self.drones[i].mass;
-            acc[i] = body_z(xi[6], xi[7], xi[8]) * (u[0] / m) - g + (env.force(i, t) + wind) / m;
+            let force = total_force(env, i, t, || Vec3::new(xi[3], xi[4], xi[5]));
+            acc[i] = body_z(xi[6], xi[7], xi[8]) * (u[0] / m) - g + (force + wind) / m;
             let p = Vec3::new(xi[0], xi[1], xi[2]);
             let v = Vec3::new(xi[3], xi[4], xi[5]);
             le[i] = p - p_l;

@@ -4,6 +4,7 @@ use formation_core::{Actuation, OwnState, Vec3};
 use rayon::prelude::*;
 
 use super::agent_rk4::{MAX_AGENT_STATE, rk4_step_of_one_agent, stage_times};
+use super::environment::total_force;
 use super::kinematic_fixed_wing::LimitActivity;
 use super::{Environment, Plant, PlantFault};
 
@@ -27,6 +28,11 @@ pub trait AgentModel: Send + Sync {
     fn limits(&self, _x: &[f64], _input: &Actuation<f64>, _force: Vec3<f64>) -> Option<LimitActivity> {
         None
     }
+}
+
+/// The inertial force on agent `i` at state `xi` and time `t` (wind-axis forces turned with its velocity).
+fn force_on<M: AgentModel, E: Environment>(agent: &M, xi: &[f64], env: &E, i: usize, t: f64) -> Vec3<f64> {
+    total_force(env, i, t, || agent.own_state(xi).velocity)
 }
 
 /// From this many agents the derivative is evaluated across all cores.
@@ -79,13 +85,13 @@ impl<M: AgentModel> Plant for Swarm<M> {
                 .enumerate()
                 .with_min_len(AGENTS_PER_TASK)
                 .for_each(|(i, ((agent, xi), dxi))| {
-                    agent.derivative(xi, &inputs[i], env.force(i, t), env.wind(i, t), dxi)
+                    agent.derivative(xi, &inputs[i], force_on(agent, xi, env, i, t), env.wind(i, t), dxi)
                 });
             return;
         }
         for (i, ((agent, xi), dxi)) in self.agents.iter().zip(x.chunks_exact(n)).zip(dx.chunks_exact_mut(n)).enumerate()
         {
-            agent.derivative(xi, &inputs[i], env.force(i, t), env.wind(i, t), dxi);
+            agent.derivative(xi, &inputs[i], force_on(agent, xi, env, i, t), env.wind(i, t), dxi);
         }
     }
 
@@ -107,7 +113,7 @@ impl<M: AgentModel> Plant for Swarm<M> {
         let step = |(i, (agent, xi)): (usize, (&M, &mut [f64]))| {
             rk4_step_of_one_agent(xi, h, |stage, xs, dx| {
                 let (e, s) = (&envs[stage], times[stage]);
-                agent.derivative(xs, &inputs[i], e.force(i, s), e.wind(i, s), dx)
+                agent.derivative(xs, &inputs[i], force_on(agent, xs, e, i, s), e.wind(i, s), dx)
             })
         };
         if self.agents.len() >= PARALLEL_MIN_AGENTS {
@@ -131,7 +137,8 @@ impl<M: AgentModel> Plant for Swarm<M> {
 
     fn unknown_force<E: Environment>(&self, t: f64, x: &[f64], i: usize, input: &Actuation<f64>, env: &E) -> Vec3<f64> {
         let n = M::STATE_LEN;
-        self.agents[i].unknown_force(&x[i * n..(i + 1) * n], input, env.force(i, t), env.wind(i, t))
+        let xi = &x[i * n..(i + 1) * n];
+        self.agents[i].unknown_force(xi, input, force_on(&self.agents[i], xi, env, i, t), env.wind(i, t))
     }
 
     fn check(&self, x: &[f64]) -> Result<(), PlantFault> {
@@ -172,7 +179,8 @@ impl<M: AgentModel> Plant for Swarm<M> {
         env: &E,
     ) -> Option<LimitActivity> {
         let n = M::STATE_LEN;
-        self.agents[i].limits(&x[i * n..(i + 1) * n], input, env.force(i, t))
+        let xi = &x[i * n..(i + 1) * n];
+        self.agents[i].limits(xi, input, force_on(&self.agents[i], xi, env, i, t))
     }
 }
 
@@ -206,6 +214,10 @@ impl<E: Environment> Environment for AtInstant<'_, E> {
             Some(w) if t.to_bits() == self.t.to_bits() => w,
             _ => self.env.wind(agent, t),
         }
+    }
+
+    fn wind_axis_force(&self, agent: usize, t: f64) -> Option<Vec3<f64>> {
+        self.env.wind_axis_force(agent, t)
     }
 
     fn uniform_force(&self, t: f64) -> Option<Vec3<f64>> {

@@ -20,7 +20,26 @@ pub struct DisturbanceConfig {
     pub wind: WindConfig,
 }
 
-/// One explicit force disturbance [N] in the inertial frame (P0's `d_i`, P1's `d_i`).
+/// The axes a force disturbance's profile is given in.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ForceFrame {
+    /// inertial `[x east, y north, z up]`
+    #[default]
+    Inertial,
+    /// the drone's wind axes `[along the velocity, heading normal, path-angle normal]`: P0's
+    /// `d_i = R_i d_i0` with `d_i0 = [d_V, d_chi, d_gamma]`, turning with the drone
+    WindAxes,
+}
+
+impl ForceFrame {
+    /// True for the default (not written out).
+    pub fn is_inertial(&self) -> bool {
+        *self == Self::Inertial
+    }
+}
+
+/// One explicit force disturbance [N] (P0's `d_i`, P1's `d_i`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ForceDisturbance {
@@ -29,6 +48,9 @@ pub struct ForceDisturbance {
     pub agents: AgentSelector,
     /// the force [N] as a function of time
     pub profile: VectorProfile,
+    /// the axes of `profile`: `"inertial"` (default) or `"wind_axes"` (P0's `R_i d_i0`)
+    #[serde(default, skip_serializing_if = "ForceFrame::is_inertial")]
+    pub frame: ForceFrame,
 }
 
 /// The wind [m/s] in the inertial frame: `mean + sum(gusts(t)) + turbulence`.

@@ -164,10 +164,10 @@ fn turned_forces(turn: &Turn, forces: &[ForceDisturbance]) -> Vec<ForceDisturban
     forces
         .iter()
         .flat_map(|f| {
-            let agents = f.agents.clone();
-            turned_profile(turn, &f.profile)
-                .into_iter()
-                .map(move |profile| ForceDisturbance { agents: agents.clone(), profile })
+            let (agents, frame) = (f.agents.clone(), f.frame);
+            // a wind-axis force turns with the drone, not with the world
+            let profiles = if frame.is_inertial() { turned_profile(turn, &f.profile) } else { vec![f.profile] };
+            profiles.into_iter().map(move |profile| ForceDisturbance { agents: agents.clone(), profile, frame })
         })
         .collect()
 }

@@ -9,7 +9,7 @@ use super::dryden::DrydenTurbulence;
 use super::profile::VectorProfile;
 use crate::ConfigError;
 use crate::plant::Environment;
-pub use crate::scenario::disturbance_config::{DisturbanceConfig, ForceDisturbance, WindConfig};
+pub use crate::scenario::disturbance_config::{DisturbanceConfig, ForceDisturbance, ForceFrame, WindConfig};
 
 /// The disturbances of a run, ready to evaluate: per agent, the force `d_i(t)` [N] and
 /// the wind [m/s], both in the inertial frame, deterministic for the seed.
@@ -26,6 +26,8 @@ pub struct Disturbances {
     listed_start: Vec<usize>,
     /// force profiles of listed agents, grouped by agent in scenario order
     listed_forces: Vec<VectorProfile>,
+    /// force profiles in the drones' wind axes, with the agents they act on
+    wind_axis_forces: Vec<(AgentSelector, VectorProfile)>,
     /// mean wind [m/s]
     mean_wind: Vector3<f64>,
     /// wind gust profiles [m/s]
@@ -40,7 +42,10 @@ impl Disturbances {
     /// all times are dropped.
     pub fn new(config: &DisturbanceConfig, n_agents: usize, seed: u64) -> Result<Self, ConfigError> {
         config.validate(n_agents)?;
-        let active = config.forces.iter().filter(|f| !f.profile.is_identically_zero());
+        let nonzero = config.forces.iter().filter(|f| !f.profile.is_identically_zero());
+        let wind_axis_forces =
+            nonzero.clone().filter(|f| !f.frame.is_inertial()).map(|f| (f.agents.clone(), f.profile)).collect();
+        let active = nonzero.filter(|f| f.frame.is_inertial());
         let common_forces = active.clone().filter(|f| f.agents == AgentSelector::All).map(|f| f.profile).collect();
 
         // counting sort of the listed entries by agent, keeping scenario order per agent
@@ -76,6 +81,7 @@ impl Disturbances {
             common_forces,
             listed_start,
             listed_forces,
+            wind_axis_forces,
             mean_wind: Vector3::from(config.wind.mean),
             gusts: config.wind.gusts.iter().copied().filter(|g| !g.is_identically_zero()).collect(),
             turbulence,
@@ -90,6 +96,16 @@ impl Disturbances {
             _ => return Vector3::zeros(),
         };
         self.common_forces.iter().chain(listed).fold(Vector3::zeros(), |sum, p| sum + p.value(t))
+    }
+
+    /// Sum of the wind-axis force disturbances on `agent` at `t` [N], `[d_V, d_chi, d_gamma]`;
+    /// `None` when the scenario has none.
+    pub fn wind_axis_force(&self, agent: usize, t: f64) -> Option<Vector3<f64>> {
+        if self.wind_axis_forces.is_empty() {
+            return None;
+        }
+        let acting = self.wind_axis_forces.iter().filter(|(agents, _)| agents.contains(agent));
+        Some(acting.fold(Vector3::zeros(), |sum, (_, p)| sum + p.value(t)))
     }
 
     /// [`Disturbances::force`] at `t`, the same sum in the same order, when no force acts on
@@ -131,6 +147,7 @@ impl Disturbances {
     pub fn is_zero(&self) -> bool {
         self.common_forces.is_empty()
             && self.listed_forces.is_empty()
+            && self.wind_axis_forces.is_empty()
             && self.mean_wind == Vector3::zeros()
             && self.gusts.is_empty()
             && self.turbulence.is_none()
@@ -155,6 +172,10 @@ impl Environment for Disturbances {
 
     fn wind(&self, agent: usize, t: f64) -> Vec3<f64> {
         Disturbances::wind(self, agent, t)
+    }
+
+    fn wind_axis_force(&self, agent: usize, t: f64) -> Option<Vec3<f64>> {
+        Disturbances::wind_axis_force(self, agent, t)
     }
 
     fn uniform_force(&self, t: f64) -> Option<Vec3<f64>> {
@@ -316,6 +337,7 @@ sample_period = 0.01
             forces: vec![ForceDisturbance {
                 agents: AgentSelector::List(vec![1]),
                 profile: VectorProfile::Constant { value: [0.0; 3] },
+                frame: ForceFrame::Inertial,
             }],
             wind: WindConfig {
                 mean: [0.0; 3],
