@@ -71,3 +71,31 @@ impl Environment for CalmAir {
         Vec3::zeros()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn close(a: Vec3<f64>, b: Vec3<f64>) -> bool {
+        (a - b).norm() < 1e-12
+    }
+
+    #[test]
+    fn wind_axes_follow_the_velocity() {
+        // heading north, level: along-track is +y, the heading normal points west
+        let north = Vec3::new(0.0, 60.0, 0.0);
+        assert!(close(wind_axes_to_inertial(&north, &Vec3::new(1.0, 0.0, 0.0)), Vec3::new(0.0, 1.0, 0.0)));
+        assert!(close(wind_axes_to_inertial(&north, &Vec3::new(0.0, 1.0, 0.0)), Vec3::new(-1.0, 0.0, 0.0)));
+        assert!(close(wind_axes_to_inertial(&north, &Vec3::new(0.0, 0.0, 1.0)), Vec3::z()));
+        // climbing at 45 degrees towards east: the path-angle normal leans back
+        let h = std::f64::consts::FRAC_1_SQRT_2;
+        let climb = Vec3::new(50.0, 0.0, 50.0);
+        assert!(close(wind_axes_to_inertial(&climb, &Vec3::new(0.0, 0.0, 1.0)), Vec3::new(-h, 0.0, h)));
+        // the columns are orthonormal: the norm is kept
+        let b = Vec3::new(15.0, -10.0, 5.0);
+        let v = Vec3::new(40.0, -25.0, 8.0);
+        assert!((wind_axes_to_inertial(&v, &b).norm() - b.norm()).abs() < 1e-12);
+        // at rest the axes are inertial
+        assert_eq!(wind_axes_to_inertial(&Vec3::zeros(), &b), b);
+    }
+}

@@ -74,3 +74,22 @@ impl ObstacleConfig {
         Self { shape: self.shape.scaled(factor), ..self.clone() }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn scaling_enlarges_every_dimension_and_keeps_the_pose() {
+        let o = ObstacleConfig {
+            center: [1.0, 2.0, 3.0],
+            rotation: [0.0, 0.0, 0.3],
+            shape: ShapeConfig::Cylinder { half_height: 300.0, radius: 15.0 },
+        };
+        let s = o.scaled(2.0);
+        assert_eq!(s.center, o.center);
+        assert_eq!(s.rotation, o.rotation);
+        assert_eq!(s.shape, ShapeConfig::Cylinder { half_height: 600.0, radius: 30.0 });
+        assert_eq!(ShapeConfig::Ball { radius: 30.0 }.scaled(2.0), ShapeConfig::Ball { radius: 60.0 });
+    }
+}
