@@ -6,6 +6,7 @@
 mod common;
 
 use formation_core::observer::fixed_time_differentiator::fixed_time_bound;
+use formation_core::potential::PairPotentialForm;
 use formation_sim::metrics::{FencingMetrics, FencingSummary};
 use formation_sim::scenario::{ControllerConfig, DoubleIntegratorConfig, PlantConfig};
 use formation_sim::{RunOptions, Scenario, Simulation};
@@ -14,10 +15,17 @@ const R_IN: f64 = 10.0;
 const MU: f64 = 100.0;
 
 /// Runs a shipped scenario, optionally on the double integrator instead of its own plant.
+/// Scenario 2 (and its ablation) on the double integrator diverges under the printed eq. (17)
+/// (docs/papers.md, P3): there it runs with the earlier reading, as its shipped file does.
 fn run(name: &str, double_integrator: bool) -> (Scenario, FencingMetrics) {
     let mut s = common::load(name);
     if double_integrator {
         s.plant = PlantConfig::DoubleIntegrator(DoubleIntegratorConfig { max_speed: 500.0 });
+        if let ControllerConfig::TargetFencing(c) = &mut s.controller
+            && name != "p3_fencing_constant_target"
+        {
+            c.pair_potential = PairPotentialForm::RatioOfExponential;
+        }
     }
     let s = s.validated("", "<test>").unwrap_or_else(|e| panic!("{e}"));
     let mut sim = Simulation::new(s.clone(), "<test>", RunOptions::default()).unwrap_or_else(|e| panic!("{e}"));
@@ -61,17 +69,19 @@ fn c2_fencing_error_vanishes_on_the_double_integrator_and_stays_small_on_the_fix
         let (_, f) = summary(name, true);
         assert!(f.late_max_fencing_error < 1e-6, "{name}: H late max {}", f.late_max_fencing_error);
     }
-    // fixed-wing with T, n, phi bounds: H does not reach 0; measured 0.29 m (scenario 1), 1.69 m (scenario 2)
-    let (_, f) = summary("p3_fencing_constant_target", false);
-    assert!(f.late_max_fencing_error < 0.5, "{}", f.late_max_fencing_error);
-    let (_, f) = summary("p3_fencing_manoeuvring_target", false);
-    assert!(f.late_max_fencing_error < 2.5, "{}", f.late_max_fencing_error);
+    // fixed-wing with T, n, phi bounds under the printed eq. (17): the target ends inside the
+    // hull too; measured 2e-15 m (scenario 1), 8e-15 m (scenario 2) (earlier reading: 0.29, 1.69 m)
+    for name in SCENARIOS {
+        let (_, f) = summary(name, false);
+        assert!(f.late_max_fencing_error < 1e-6, "{name}: H late max {}", f.late_max_fencing_error);
+    }
 }
 
 #[test]
 fn c2_speeds_approach_the_targets_but_do_not_converge_at_the_paper_gains() {
-    // measured max_i |q_i - V_T| at 60 s: DI 12.95 / 2.66 m/s (chattering against the stiff
-    // 2 r_in barrier at a 10 ms control period), fixed-wing 0.88 / 0.94 m/s
+    // measured max_i |q_i - V_T| at 60 s: DI 1.9e-7 m/s (printed eq. (17)) / 2.66 m/s (earlier
+    // reading: chattering against its stiff 2 r_in barrier at a 10 ms control period),
+    // fixed-wing 2.5e-6 / 0.002 m/s
     let bounds = [(true, [15.0, 4.0]), (false, [1.0, 1.5])];
     for (di, limit) in bounds {
         for (name, l) in SCENARIOS.iter().zip(limit) {
@@ -89,9 +99,14 @@ fn c3_connectivity_holds_but_the_collision_bound_is_grazed_on_both_plants() {
             // |p_ij| <= mu throughout: holds (the largest distance is the initial one)
             assert!(f.max_pair_distance <= MU, "{name}: max {}", f.max_pair_distance);
             assert_eq!(f.links_vanished, 0, "{name}: no link is lost");
-            // 2 r_in < |p_ij| does NOT hold in a sampled implementation: the equilibrium sits
-            // millimetres from the barrier; measured minima 18.0..19.95 m. What holds: > 0.85 * 2 r_in.
+            // 2 r_in < |p_ij| does not hold against the manoeuvring target in a sampled
+            // implementation (measured 19.75 m fixed-wing, 18.05 m DI under the earlier reading).
+            // What holds: > 0.85 * 2 r_in everywhere, and > 2 r_in for the constant target under
+            // the printed eq. (17) (measured 20.14 m fixed-wing, 20.22 m DI).
             assert!(f.min_pair_distance > 0.85 * 2.0 * R_IN, "{name} (di {di}): min {}", f.min_pair_distance);
+            if name == "p3_fencing_constant_target" {
+                assert!(f.min_pair_distance > 2.0 * R_IN, "{name} (di {di}): min {}", f.min_pair_distance);
+            }
         }
     }
 }
