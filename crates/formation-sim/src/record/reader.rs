@@ -186,12 +186,18 @@ impl RunLog {
 
     /// Reads `path`.
     pub fn read(path: &Path) -> Result<Self, ReadError> {
+        let bytes = std::fs::read(path).map_err(|e| ReadError { path: path.to_path_buf(), reason: e.to_string() })?;
+        Self::from_bytes(&bytes, path)
+    }
+
+    /// Reads the log held in `bytes`; `path` names it in errors. Any bytes give a log or an
+    /// error, never a panic (the `mcap_reader` fuzz target, docs/fuzzing.md).
+    pub fn from_bytes(bytes: &[u8], path: &Path) -> Result<Self, ReadError> {
         let fail = |reason: String| ReadError { path: path.to_path_buf(), reason };
-        let bytes = std::fs::read(path).map_err(|e| fail(e.to_string()))?;
         // a log cut short has no end magic: read it up to its last whole record
-        let stream = mcap::MessageStream::new_with_options(&bytes, mcap::read::Options::IgnoreEndMagic.into())
+        let stream = mcap::MessageStream::new_with_options(bytes, mcap::read::Options::IgnoreEndMagic.into())
             .map_err(|e| fail(format!("not an MCAP file: {e}")))?;
-        let mut log = RunLog { scenario_toml: super::scenario_attachment(&bytes), ..RunLog::default() };
+        let mut log = RunLog { scenario_toml: super::scenario_attachment(bytes), ..RunLog::default() };
         for message in stream {
             let message = match message {
                 Ok(m) => m,
