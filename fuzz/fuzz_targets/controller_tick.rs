@@ -144,7 +144,11 @@ impl<T: Real> Inputs<T> {
             let mut message = Message::new(id, cst(x[0]), v3([x[1], x[2], x[3]]), v3([x[4], x[5], x[6]]));
             message.shared = core::array::from_fn(|s| cst(x[(s % 6) + 1]));
             received.push(Received { weight: cst(x[7]), message });
-            sensed.push(SensedNeighbour { id, relative_position: v3([x[8], x[9], x[10]]), relative_velocity: v3([x[11], x[12], x[13]]) });
+            sensed.push(SensedNeighbour {
+                id,
+                relative_position: v3([x[8], x[9], x[10]]),
+                relative_velocity: v3([x[11], x[12], x[13]]),
+            });
         }
         let obstacle_numbers = &numbers[NEIGHBOURS * PER_NEIGHBOUR..];
         let obstacles = obstacle_numbers
@@ -153,13 +157,18 @@ impl<T: Real> Inputs<T> {
             .map(|x| ObstacleReading { distance: cst(x[0]), normal: v3([x[1], x[2], x[3]]) })
             .collect();
         let bench_target = f64s(&cases::target::<f32>().position);
-        let target = tick.target.map(|t| TargetReading {
-            position: v3(core::array::from_fn(|k| t[k].apply(bench_target[k]))),
-        });
-        let leader_bench = [base.own.position.x + 26.0, base.own.position.y + 15.0, base.own.position.z, 50.0, 0.52, 0.03];
+        let target =
+            tick.target.map(|t| TargetReading { position: v3(core::array::from_fn(|k| t[k].apply(bench_target[k]))) });
+        let leader_bench =
+            [base.own.position.x + 26.0, base.own.position.y + 15.0, base.own.position.z, 50.0, 0.52, 0.03];
         let leader = tick.leader.map(|l| {
             let x: [f64; 6] = core::array::from_fn(|k| l[k].apply(f64::from(leader_bench[k])));
-            LeaderReading { position: v3([x[0], x[1], x[2]]), speed: cst(x[3]), heading: cst(x[4]), path_angle: cst(x[5]) }
+            LeaderReading {
+                position: v3([x[0], x[1], x[2]]),
+                speed: cst(x[3]),
+                heading: cst(x[4]),
+                path_angle: cst(x[5]),
+            }
         });
         Self {
             time: cst(tick.time.apply(1.0)),
@@ -219,7 +228,11 @@ impl<T: Real> Bounded for FormationCommand<T> {
         let tolerance = (self.trim.norm() + f_max) * T::default_epsilon() * cst(64.0);
         let manoeuvre = (self.applied - self.trim).norm();
         let ok = finite3(&self.actuation.as_vec3()) && finite3(&self.applied) && manoeuvre <= f_max + tolerance;
-        if ok { Ok(()) } else { Err(format!("{:?} with trim {:?}: |F - trim| = {manoeuvre:?} > F_max", self.applied, self.trim)) }
+        if ok {
+            Ok(())
+        } else {
+            Err(format!("{:?} with trim {:?}: |F - trim| = {manoeuvre:?} > F_max", self.applied, self.trim))
+        }
     }
 }
 
@@ -229,7 +242,9 @@ impl<T: Real> Bounded for KinematicFormationCommand<T> {
         let l = KinematicLimits::<f64>::default();
         let Actuation::SpeedHeadingPath(c) = self.actuation else { return Err(format!("{:?}", self.actuation)) };
         let pi = core::f64::consts::PI;
-        let ok = within(c.x, l.min_speed, l.max_speed) && within(c.y, -pi, pi) && within(c.z, l.min_path_angle, l.max_path_angle);
+        let ok = within(c.x, l.min_speed, l.max_speed)
+            && within(c.y, -pi, pi)
+            && within(c.z, l.min_path_angle, l.max_path_angle);
         if ok { Ok(()) } else { Err(format!("{c:?} outside the P1 limits")) }
     }
 }

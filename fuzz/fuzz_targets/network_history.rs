@@ -56,7 +56,9 @@ impl Delay {
             Delay::Constant(value) => DelayProfile::Constant { value },
             Delay::Decaying(a, b) => DelayProfile::Decaying { a, b },
             Delay::Growing(a, b, cap) => DelayProfile::Growing { a, b, cap },
-            Delay::Piecewise(p) => DelayProfile::Piecewise { points: p.into_iter().take(8).map(|(t, d)| [t, d]).collect() },
+            Delay::Piecewise(p) => {
+                DelayProfile::Piecewise { points: p.into_iter().take(8).map(|(t, d)| [t, d]).collect() }
+            }
             Delay::Random(min, max, hold) => DelayProfile::Random { min, max, hold },
         }
     }
@@ -99,8 +101,11 @@ fn check_read(net: &Network, t: f64, receiver: usize, out: &[Received<f64>]) {
 
 fn run(input: Input) {
     let n = 1 + usize::from(input.agents) % MAX_AGENTS;
-    let topology =
-        if input.ring { TopologyConfig::Ring { weight: 1.0, bidirectional: false } } else { TopologyConfig::Complete { weight: 1.0 } };
+    let topology = if input.ring {
+        TopologyConfig::Ring { weight: 1.0, bidirectional: false }
+    } else {
+        TopologyConfig::Complete { weight: 1.0 }
+    };
     let config = NetworkConfig {
         topology,
         delay: input.delay.profile(),
