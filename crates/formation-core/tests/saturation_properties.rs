@@ -80,3 +80,18 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    /// P1 section 2.1: any finite heading wraps into `[-pi, pi]` (the `controller_tick` fuzz
+    /// target found a 5.6e141 rad heading giving a 6.8e125 rad command), to the same
+    /// direction where the rounding of the reduction is small (`|a| < 1e6`).
+    #[test]
+    fn any_finite_angle_wraps_into_minus_pi_pi(a in prop::num::f64::NORMAL | prop::num::f64::ZERO) {
+        use formation_core::model::wrap_angle;
+        let w = wrap_angle(a);
+        prop_assert!(w.abs() <= std::f64::consts::PI, "wrap_angle({a}) = {w}");
+        if a.abs() < 1e6 {
+            prop_assert!((w.sin() - a.sin()).abs() < 1e-6 && (w.cos() - a.cos()).abs() < 1e-6, "wrap_angle({a}) = {w}");
+        }
+    }
+}

@@ -60,9 +60,19 @@ pub struct KinematicCommand<T: Real> {
     pub saturated: bool,
 }
 
-/// `a` wrapped to `(-pi, pi]`.
+/// `a` wrapped to `[-pi, pi]` (P1 section 2.1: headings are angles). A finite `a` too large
+/// for `a - 2 pi round(a / 2 pi)` to be exact (its spacing exceeds a turn, so it names no
+/// direction) gives 0; a result a rounding past `+-pi` is turned once more; NaN stays NaN.
 pub fn wrap_angle<T: Real>(a: T) -> T {
-    a - T::two_pi() * (a / T::two_pi()).round()
+    let r = a - T::two_pi() * (a / T::two_pi()).round();
+    if r.abs() <= T::pi() {
+        return r;
+    }
+    if r.abs() > T::two_pi() {
+        return T::zero();
+    }
+    // one turn back: the same angle, inside the range (NaN stays NaN)
+    r - T::two_pi() * r.signum()
 }
 
 /// Inertial velocity of `(V, chi, gamma)` (P1 section 2.1, first three rows).
@@ -158,6 +168,18 @@ mod tests {
         let l = KinematicLimits::<f64> { k_heading: 0.0, ..Default::default() };
         assert_eq!(l.validate(), Err(ParamError::NotPositive { name: "k_heading" }));
         assert!(KinematicLimits::<f64>::default().validate().is_ok());
+    }
+
+    #[test]
+    fn huge_angles_wrap_into_minus_pi_pi() {
+        // the controller_tick fuzz target: a finite heading of 5.6e141 rad gave a P1 heading
+        // command of 6.8e125 rad (docs/fuzzing.md)
+        for a in [5.595_045_655_437_669_7e141, -3.8e267, 1.0e17, f64::MAX, -f64::MAX] {
+            let w = wrap_angle(a);
+            assert!(w.abs() <= core::f64::consts::PI, "wrap_angle({a}) = {w}");
+        }
+        assert!(wrap_angle(3.0e38_f32).abs() <= core::f32::consts::PI);
+        assert!(wrap_angle(f64::NAN).is_nan());
     }
 
     #[test]
