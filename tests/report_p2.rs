@@ -143,7 +143,7 @@ fn only_a_p2_log_has_the_payload_channel_and_it_follows_every_frame() {
     p0.simulation.duration = 1.0;
     let c = dir.join("p0.mcap");
     let summary = run(p0, Some(c.clone()));
-    assert_eq!(topics(&c), ["/meta", "/metrics", "/scene", "/swarm/state"]);
+    assert_eq!(topics(&c), ["/meta", "/metrics", "/scene", "/swarm/state", "/tf"]);
     assert!(RunLog::read(&c).expect("log").payload.is_empty());
     assert!(summary.payload.is_none() && !summary.to_json().contains("\"payload\""));
 }
