@@ -20,7 +20,7 @@ from google.protobuf import descriptor_pool, json_format, message_factory  # noq
 from google.protobuf.unknown_fields import UnknownFieldSet  # noqa: E402
 
 FIXTURES = Path(__file__).parent / "fixtures" / "foxglove"
-SCHEMAS = {"/scene": "SceneUpdate", "/tf": "FrameTransforms"}
+SCHEMAS = {"/scene": "SceneUpdate", "/scene/static": "SceneUpdate", "/tf": "FrameTransforms"}
 RUNS = {
     "p0": ("p0_collision_free_formation", "1"),
     "p3": ("p3_fencing_manoeuvring_target", "1"),
@@ -87,6 +87,8 @@ def test_protobuf_log_matches_the_official_schemas(tmp_path, run):
     assert counts["/scene"] > 0 and counts["/tf"] > 0, counts
     expected = {"p0": set(), "p3": {"target", "obstacle/0"}, "p2": {"load", "cables"}}[run]
     assert expected <= ids, f"{run}: {sorted(ids)[:10]}"
+    # the obstacles, which never move, are one message on their own topic
+    assert counts["/scene/static"] == (1 if run == "p3" else 0), counts
 
 
 @pytest.mark.parametrize("run", ["p2", "p3"])
@@ -97,7 +99,7 @@ def test_json_log_matches_the_official_schemas(tmp_path, run):
         assert channel.message_encoding == "json"
         jsonschema.validate(json.loads(message.data), schemas[channel.topic])
         seen.add(channel.topic)
-    assert seen == set(SCHEMAS)
+    assert seen == {"/scene", "/tf"} | ({"/scene/static"} if run == "p3" else set()), seen
 
 
 def test_transforms_follow_the_agents(tmp_path):

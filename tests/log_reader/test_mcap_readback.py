@@ -28,6 +28,8 @@ EXPECTED_CHANNELS = {
 # written only by runs that carry a slung load (P2): one message per frame
 OPTIONAL_CHANNELS = {
     "/payload": "formation.Payload",
+    # written once where the world has objects that never move (P3's obstacles)
+    "/scene/static": "foxglove.SceneUpdate",
 }
 ROW_FIELDS = ["positions", "velocities", "attitudes", "commands", "disturbances"]
 FLAG_FIELDS = ["saturated", "non_finite_input", "barrier_breached"]

@@ -8,7 +8,8 @@
 //!
 //! | topic | schema | per frame |
 //! | --- | --- | --- |
-//! | `/scene` | `foxglove.SceneUpdate` | one entity `agent/<i>` per agent: safety sphere, body, velocity arrow, label; then the world's objects (obstacles at the first frame, P3's `target`, P2's `load` and `cables`) |
+//! | `/scene` | `foxglove.SceneUpdate` | one entity `agent/<i>` per agent: safety sphere, body, velocity arrow, label; then the world's moving objects (P3's `target`, P2's `load` and `cables`) |
+//! | `/scene/static` | `foxglove.SceneUpdate` | once, at the first frame, where the world has them: the objects that never move (`obstacle/<k>`) |
 //! | `/swarm/state` | `formation.SwarmState` | every agent's state, command, command terms and flags, as `(N, 3)` rows |
 //! | `/metrics` | `formation.Metrics` | minimum distance and pair, sync error, formation error, disturbance errors, links |
 //! | `/meta` | `formation.Meta` | once, at t = 0: the [`RecordMeta`] (also the metadata record `formation`) |
@@ -55,8 +56,8 @@ pub use payload::{PAYLOAD, PayloadFrame};
 pub use proto_json::{message_json, protobuf_to_json};
 pub use reader::{LogMeta, MetricsRow, ReadError, Rows, RunLog};
 pub use recorder::{
-    LogEncoding, META_TOPIC, METRICS_TOPIC, PAYLOAD_TOPIC, RecordStats, Recorder, SCENE_TOPIC, SWARM_STATE_TOPIC,
-    TF_TOPIC,
+    LogEncoding, META_TOPIC, METRICS_TOPIC, PAYLOAD_TOPIC, RecordStats, Recorder, SCENE_TOPIC, STATIC_SCENE_TOPIC,
+    SWARM_STATE_TOPIC, TF_TOPIC,
 };
 pub use scenario_attachment::{SCENARIO_ATTACHMENT, SCENARIO_MEDIA_TYPE, scenario_attachment};
 pub use scene_objects::{SceneObject, SceneShape};

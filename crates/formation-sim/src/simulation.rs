@@ -659,11 +659,17 @@ impl Simulation {
             link_count: self.network.link_count(),
         };
         if let Some(r) = self.recorder.as_mut() {
-            let mut objects = Vec::new();
+            let (mut objects, mut fixed) = (Vec::new(), Vec::new());
             for e in &self.extensions {
-                e.scene_objects(t, r.frames_written() == 0, &mut objects);
+                e.scene_objects(t, &mut objects);
+                if r.frames_written() == 0 {
+                    e.static_objects(&mut fixed);
+                }
             }
             r.write_with_objects(&Frame { time: t, agents, metrics }, &objects)?;
+            if !fixed.is_empty() {
+                r.write_static_objects(&fixed)?;
+            }
             for e in &self.extensions {
                 e.record(t, r)?;
             }

@@ -34,6 +34,9 @@ pub const META_TOPIC: &str = "/meta";
 pub const PAYLOAD_TOPIC: &str = "/payload";
 /// Topic of every agent's body frame (`foxglove.FrameTransforms`).
 pub const TF_TOPIC: &str = "/tf";
+/// Topic of the objects that never move (`foxglove.SceneUpdate`), one message at the first
+/// frame, so Foxglove still has them after a seek (it shows a topic's latest message).
+pub const STATIC_SCENE_TOPIC: &str = "/scene/static";
 
 /// The FileDescriptorSet of `foxglove.SceneUpdate` (`proto/foxglove/SceneUpdate.proto`,
 /// made by `scripts/proto-descriptors`).
@@ -116,6 +119,7 @@ struct Channels {
     metrics: u16,
     tf: u16,
     payload: Option<u16>,
+    fixed: Option<u16>,
 }
 
 /// What [`Recorder::finish`] wrote.
@@ -185,6 +189,7 @@ impl Recorder {
             metrics: sink.channel(METRICS_TOPIC, METRICS, metrics_schema)?,
             tf: sink.channel(TF_TOPIC, FRAME_TRANSFORMS, frame_transforms_schema)?,
             payload: None,
+            fixed: None,
         };
         Ok(Self { sink, meta: meta.clone(), channels, last_nanos: None, frames: 0 })
     }
@@ -250,6 +255,23 @@ impl Recorder {
             }
         };
         self.sink.message(channel, PAYLOAD_TOPIC, self.frames.wrapping_sub(1), log_time, payload)
+    }
+
+    /// Writes the objects that never move on `/scene/static`, at the time of the frame just
+    /// written; the channel is added on the first call, so a run without such objects has none.
+    pub fn write_static_objects(&mut self, objects: &[SceneObject]) -> Result<(), RecordError> {
+        let Some(log_time) = self.last_nanos else {
+            let reason = "static objects go with the first frame, after it is written".to_string();
+            return Err(RecordError::InvalidFrame { path: self.sink.path.clone(), time: 0.0, reason });
+        };
+        let channel = match self.channels.fixed {
+            Some(c) => c,
+            None => {
+                *self.channels.fixed.insert(self.sink.channel(STATIC_SCENE_TOPIC, SCENE_UPDATE, scene_update_schema)?)
+            }
+        };
+        let update = objects_update(objects, Stamp::from_nanos(log_time));
+        self.sink.message(channel, STATIC_SCENE_TOPIC, 0, log_time, &update)
     }
 
     /// Number of frames written so far.
@@ -704,6 +726,34 @@ mod tests {
         assert_eq!(recorder.finish().expect("finish").messages, 1 + 4 * 2);
         let bytes = std::fs::read(&path).expect("read back");
         assert_eq!(mcap::MessageStream::new(&bytes).expect("an MCAP file").count(), 9);
+        std::fs::remove_file(&path).expect("remove");
+    }
+
+    #[test]
+    fn static_objects_are_one_message_on_their_own_topic_after_the_first_frame() {
+        use super::super::{SceneObject, SceneShape};
+        let path = temp_path("static-objects");
+        let mut recorder = Recorder::create(&path, &meta(3)).expect("create");
+        let ball = SceneObject {
+            id: "obstacle/0".into(),
+            shape: SceneShape::Ball { radius: 5.0 },
+            position: [0.0; 3],
+            orientation: [0.0, 0.0, 0.0, 1.0],
+            color: [0.5; 4],
+        };
+        assert!(recorder.write_static_objects(std::slice::from_ref(&ball)).is_err(), "no frame yet");
+        let frames = frames(3, 3);
+        recorder.write(&frames[0]).expect("frame");
+        recorder.write_static_objects(&[ball]).expect("static objects");
+        recorder.write(&frames[1]).expect("frame");
+        recorder.finish().expect("finish");
+        let bytes = std::fs::read(&path).expect("read back");
+        let topics: Vec<String> = mcap::MessageStream::new(&bytes)
+            .expect("an MCAP file")
+            .map(|m| m.expect("a message").channel.topic.clone())
+            .filter(|t| t.starts_with(SCENE_TOPIC))
+            .collect();
+        assert_eq!(topics, [SCENE_TOPIC, STATIC_SCENE_TOPIC, SCENE_TOPIC]);
         std::fs::remove_file(&path).expect("remove");
     }
 

@@ -66,10 +66,15 @@ pub trait WorldExtension: Send {
         let _ = step;
     }
 
-    /// Adds what the log's `/scene` draws of the extension at `t` to `objects`; `first` is
-    /// the run's first recorded frame, where objects that never move are drawn.
-    fn scene_objects(&self, t: f64, first: bool, objects: &mut Vec<SceneObject>) {
-        let _ = (t, first, objects);
+    /// Adds what the log's `/scene` draws of the extension at `t` to `objects`.
+    fn scene_objects(&self, t: f64, objects: &mut Vec<SceneObject>) {
+        let _ = (t, objects);
+    }
+
+    /// Adds the objects that never move (obstacles) to `objects`, for the log's
+    /// `/scene/static`, written once.
+    fn static_objects(&self, objects: &mut Vec<SceneObject>) {
+        let _ = objects;
     }
 
     /// Writes the extension's frame of the step at `t` to the log, if it has one.

@@ -173,11 +173,8 @@ impl WorldExtension for FencingScene {
         FencingScene::sample(self, step.time, step.positions, step.velocities, step.ticks, step.inputs);
     }
 
-    /// Draws the obstacles once, at the first frame, and the target at every frame.
-    fn scene_objects(&self, t: f64, first: bool, objects: &mut Vec<SceneObject>) {
-        if first {
-            objects.extend(self.obstacles.scene_objects());
-        }
+    /// Draws the target at every frame.
+    fn scene_objects(&self, t: f64, objects: &mut Vec<SceneObject>) {
         objects.push(SceneObject {
             id: "target".into(),
             shape: SceneShape::Ball { radius: TARGET_RADIUS },
@@ -185,6 +182,11 @@ impl WorldExtension for FencingScene {
             orientation: [0.0, 0.0, 0.0, 1.0],
             color: TARGET_COLOR,
         });
+    }
+
+    /// Draws the obstacles, once.
+    fn static_objects(&self, objects: &mut Vec<SceneObject>) {
+        objects.extend(self.obstacles.scene_objects());
     }
 
     fn summarise(&self, scenario: &Scenario, summary: Summary) -> Summary {

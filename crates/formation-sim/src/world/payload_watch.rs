@@ -246,7 +246,7 @@ impl WorldExtension for PayloadWatch {
     }
 
     /// Draws the load and its cables at every frame.
-    fn scene_objects(&self, t: f64, _first: bool, objects: &mut Vec<SceneObject>) {
+    fn scene_objects(&self, t: f64, objects: &mut Vec<SceneObject>) {
         if let Some(p) = self.frame(t) {
             objects.extend(load_objects(&p, &self.drones, self.max_tension));
         }
