@@ -63,6 +63,11 @@ impl AgentModel for FixedWingLoadFactor {
         fixed_wing_own_state(x)
     }
 
+    /// `v` of `x = [p, v]`, without the heading and path angle `own_state` adds.
+    fn velocity(&self, x: &[f64]) -> Vec3<f64> {
+        Vec3::new(x[3], x[4], x[5])
+    }
+
     fn unknown_force(&self, _x: &[f64], _input: &Actuation<f64>, force: Vec3<f64>, _wind: Vec3<f64>) -> Vec3<f64> {
         force
     }

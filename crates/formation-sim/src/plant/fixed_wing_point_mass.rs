@@ -76,6 +76,11 @@ impl AgentModel for FixedWingPointMass {
         fixed_wing_own_state(x)
     }
 
+    /// `v` of `x = [p, v]`, without the heading and path angle `own_state` adds.
+    fn velocity(&self, x: &[f64]) -> Vec3<f64> {
+        Vec3::new(x[3], x[4], x[5])
+    }
+
     fn unknown_force(&self, x: &[f64], input: &Actuation<f64>, force: Vec3<f64>, wind: Vec3<f64>) -> Vec3<f64> {
         let v = Vec3::new(x[3], x[4], x[5]);
         let (_, lift) = Self::input_force(&v, input);

@@ -22,6 +22,11 @@ pub trait AgentModel: Send + Sync {
     fn derivative(&self, x: &[f64], input: &Actuation<f64>, force: Vec3<f64>, wind: Vec3<f64>, dx: &mut [f64]);
     /// The agent's navigation state.
     fn own_state(&self, x: &[f64]) -> OwnState<f64>;
+    /// The agent's velocity [m/s], needed at every Runge-Kutta stage where a wind-axis force
+    /// acts (override where `own_state` computes more than the velocity).
+    fn velocity(&self, x: &[f64]) -> Vec3<f64> {
+        self.own_state(x).velocity
+    }
     /// Force [N] not in the on-board model: `force` plus the effect of `wind`.
     fn unknown_force(&self, x: &[f64], input: &Actuation<f64>, force: Vec3<f64>, wind: Vec3<f64>) -> Vec3<f64>;
     /// Why this state is outside the model's envelope, if it is.
@@ -34,7 +39,7 @@ pub trait AgentModel: Send + Sync {
 
 /// The inertial force on agent `i` at state `xi` and time `t` (wind-axis forces turned with its velocity).
 fn force_on<M: AgentModel, E: Environment>(agent: &M, xi: &[f64], env: &E, i: usize, t: f64) -> Vec3<f64> {
-    total_force(env, i, t, || agent.own_state(xi).velocity)
+    total_force(env, i, t, || agent.velocity(xi))
 }
 
 /// From this many agents the derivative is evaluated across all cores.
